@@ -1,0 +1,115 @@
+"""Quaternion rank and Moore-Penrose inverse in every tier.
+
+Exact and ball tiers go through the real representation: it is an injective
+``*``-homomorphism (``R(A^H) = R(A)^T``, ``R(AB) = R(A) R(B)``), so
+``R(A)^+ = R(A^+)`` and ``rank_R R(A) = 4 rank_Q A``.  The exact Moore-Penrose inverse of
+``R(A)`` comes from a full-rank factorization (:meth:`numeric.tiers.ExactTier.pinv`).
+
+The float64 and mp tiers use the complex adjoint ``chi`` (also a ``*``-homomorphism,
+``rank_C chi(A) = 2 rank_Q A``) and its SVD, with the tolerance policy of
+:mod:`numeric.tiers`; singular values of ``chi(A)`` come in equal pairs, so the rank is the
+count above the tolerance divided by two, rounded up (a split pair is reported).
+
+>>> from numeric.tiers import EXACT
+>>> A = QMatrix.from_entries([[[1, 0, 0, 0], [0, 1, 0, 0]], [[0, 1, 0, 0], [-1, 0, 0, 0]]], EXACT)
+>>> quaternion_rank(A)       # row 2 = i * row 1
+1
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .matrices import QMatrix
+from .tiers import Tier
+
+__all__ = ["quaternion_rank", "quaternion_pinv", "penrose_residuals", "left_projector", "right_projector"]
+
+
+def _numeric_rank_from_chi(tier: Tier, chi: np.ndarray, tol: float | None) -> int:
+    if tier.name == "float64":
+        sigma = np.linalg.svd(chi, compute_uv=False)
+        cut = tol if tol is not None else max(chi.shape) * np.finfo(float).eps * (sigma[0] if sigma.size else 0.0)
+        count = int((sigma > cut).sum())
+    else:
+        ctx = tier.ctx
+        sigma = ctx.svd_c(ctx.matrix(chi.tolist()), compute_uv=False)
+        values = [sigma[i] for i in range(sigma.rows)]
+        top = values[0] if values else ctx.mpf(0)
+        cut = ctx.mpf(tol) if tol is not None else max(chi.shape) * ctx.eps * top
+        count = sum(1 for s in values if s > cut)
+    return (count + 1) // 2
+
+
+def quaternion_rank(matrix: QMatrix, tol: float | None = None) -> int:
+    """Rank over the quaternions.
+
+    Exact tier: ``rank_Q(A) = rank_R(R(A)) / 4``, decided over the rationals.  Ball tier:
+    the exact rank of the midpoints.  float64/mp: singular values of ``chi(A)`` above
+    ``max(2m, 2n) * eps * sigma_max`` (or ``tol``), halved.
+    """
+    tier = matrix.tier
+    if 0 in matrix.shape:
+        return 0
+    if tier.name in ("exact", "ball"):
+        real_rank = tier.rank(matrix.real_representation())
+        if real_rank % 4:
+            raise ArithmeticError(f"real representation rank {real_rank} is not a multiple of 4")
+        return real_rank // 4
+    return _numeric_rank_from_chi(tier, matrix.complex_adjoint(), tol)
+
+
+def quaternion_pinv(matrix: QMatrix, tol: float | None = None) -> QMatrix:
+    """Quaternion Moore-Penrose inverse ``A^+`` (n x m).
+
+    Exact/ball: the first block column of ``R(A)^+``.  float64/mp: read back from
+    ``chi(A)^+`` computed by SVD with the tier's tolerance policy.
+    """
+    tier = matrix.tier
+    m, n = matrix.shape
+    if tier.name in ("exact", "ball"):
+        real_pinv = tier.pinv(matrix.real_representation())          # 4n x 4m
+        return QMatrix.from_real_column(real_pinv[:, :m], tier)
+    chi = matrix.complex_adjoint()
+    if tier.name == "float64":
+        u, sigma, vh = np.linalg.svd(chi, full_matrices=False)
+        cut = tol if tol is not None else max(chi.shape) * np.finfo(float).eps * (sigma[0] if sigma.size else 0.0)
+        inv = np.array([1.0 / s if s > cut else 0.0 for s in sigma])
+        chi_pinv = (vh.conj().T * inv) @ u.conj().T
+        return QMatrix.from_complex_adjoint(chi_pinv, tier)
+    ctx = tier.ctx
+    u, sigma, v = ctx.svd_c(ctx.matrix(chi.tolist()), full_matrices=False)
+    values = [sigma[i] for i in range(sigma.rows)]
+    top = values[0] if values else ctx.mpf(0)
+    cut = ctx.mpf(tol) if tol is not None else max(chi.shape) * ctx.eps * top
+    rows, cols = chi.shape
+    out = np.empty((cols, rows), dtype=object)
+    out[...] = ctx.mpc(0)
+    for t, s in enumerate(values):
+        if s <= cut:
+            continue
+        for i in range(cols):
+            vi = ctx.conj(v[t, i]) / s
+            for j in range(rows):
+                out[i, j] += vi * ctx.conj(u[j, t])
+    return QMatrix.from_complex_adjoint(out, tier)
+
+
+def left_projector(matrix: QMatrix, pinv: QMatrix | None = None) -> QMatrix:
+    """``L_A = I - A^+ A`` (paper dqsys notation)."""
+    pinv = quaternion_pinv(matrix) if pinv is None else pinv
+    return QMatrix.identity(matrix.shape[1], matrix.tier) - pinv @ matrix
+
+
+def right_projector(matrix: QMatrix, pinv: QMatrix | None = None) -> QMatrix:
+    """``R_A = I - A A^+``."""
+    pinv = quaternion_pinv(matrix) if pinv is None else pinv
+    return QMatrix.identity(matrix.shape[0], matrix.tier) - matrix @ pinv
+
+
+def penrose_residuals(matrix: QMatrix, pinv: QMatrix) -> tuple[float, float, float, float]:
+    """Largest entry of ``AXA - A``, ``XAX - X``, ``(AX)^H - AX``, ``(XA)^H - XA`` (as floats;
+    exactly 0.0 in the exact tier when the Penrose equations hold)."""
+    a, x = matrix, pinv
+    ax, xa = a @ x, x @ a
+    residuals = (ax @ a - a, xa @ x - x, ax.H - ax, xa.H - xa)
+    return tuple(r.tier.max_abs(r.data) for r in residuals)

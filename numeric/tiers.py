@@ -1,0 +1,443 @@
+"""Tiers of exactness: one small interface over numpy, mpmath, python-flint fmpq and arb.
+
+An algorithm is written once against a :class:`Tier` (as mpmath writes algorithms once
+against a context).  Real matrices of a tier are 2-D numpy arrays: ``float64`` arrays for
+:data:`FLOAT64`, object arrays of ``ctx.mpf`` / ``fmpq`` / ``arb`` for the others.
+
+Precision is always local.  The mp tier owns a private ``mpmath.MPContext``; the global
+``mpmath.mp`` is never touched.  python-flint's arb precision is process-wide, so the ball
+tier sets it only inside :meth:`Tier.context`, a ``workprec`` block that restores it.
+
+Tolerance policy of the numerical tiers (float64, mp): a singular value counts as nonzero
+when ``sigma > max(rows, cols) * eps * sigma_max`` with ``eps`` the tier's unit roundoff
+(``2**-52`` for float64, ``2**(1 - prec)`` for mp), unless a caller passes ``tol``.
+The exact tier decides rank exactly; the ball tier takes the rank from the exact
+midpoints and certifies the rest (see :meth:`BallTier.pinv`).
+
+>>> import numpy as np
+>>> A = EXACT.asarray([[1, 2], [2, 4]])
+>>> EXACT.rank(A)
+1
+>>> P = EXACT.pinv(A)
+>>> bool((A @ P @ A == A).all())   # first Penrose equation, exactly
+True
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+from fractions import Fraction
+from typing import Any, Iterator
+
+import flint
+import mpmath
+import numpy as np
+
+__all__ = [
+    "Tier",
+    "Float64Tier",
+    "MpTier",
+    "ExactTier",
+    "BallTier",
+    "FLOAT64",
+    "EXACT",
+    "mp_tier",
+    "ball_tier",
+    "tier_by_name",
+    "to_fraction",
+    "TIER_NAMES",
+]
+
+TIER_NAMES = ("float64", "mp", "exact", "ball")
+
+
+def _is_mpf(value: Any) -> bool:
+    """True for an mpmath real from any context (each context has its own mpf class)."""
+    return hasattr(value, "_mpf_")
+
+
+def to_fraction(value: Any) -> Fraction:
+    """Exact rational value of a number from any tier (a ball gives its midpoint).
+
+    Strings may hold decimals or ratios: ``"0.83"``, ``"-37/100"``.
+
+    >>> to_fraction("-0.37"), to_fraction(0.5), to_fraction(flint.fmpq(2, 3))
+    (Fraction(-37, 100), Fraction(1, 2), Fraction(2, 3))
+    """
+    if isinstance(value, Fraction):
+        return value
+    if isinstance(value, bool):
+        raise TypeError("booleans are not numbers here")
+    if isinstance(value, (int, np.integer)):
+        return Fraction(int(value))
+    if isinstance(value, (float, np.floating)):
+        if not math.isfinite(float(value)):
+            raise ValueError(f"non-finite value {value!r}")
+        return Fraction(float(value))
+    if isinstance(value, str):
+        text = value.strip()
+        if not text:
+            raise ValueError("empty number")
+        return Fraction(text)
+    if isinstance(value, flint.fmpq):
+        return Fraction(int(value.p), int(value.q))
+    if isinstance(value, flint.fmpz):
+        return Fraction(int(value))
+    if isinstance(value, flint.arb):
+        man, exp = value.mid().man_exp()
+        return Fraction(int(man)) * (Fraction(2) ** int(exp))
+    if _is_mpf(value):
+        man, exp = value.man_exp
+        return Fraction(int(man)) * (Fraction(2) ** int(exp))
+    raise TypeError(f"cannot read {type(value).__name__} as an exact number")
+
+
+class Tier:
+    """Interface of a tier.  Subclasses implement the scalar conversion and linear algebra."""
+
+    name: str = "?"
+    is_exact: bool = False
+    certified: bool = False
+
+    # --- scalars and arrays -------------------------------------------------------------
+    def scalar(self, value: Any) -> Any:
+        raise NotImplementedError
+
+    @property
+    def dtype(self) -> Any:
+        return object
+
+    def context(self) -> contextlib.AbstractContextManager:
+        """Context in which elementwise arithmetic of this tier is valid."""
+        return contextlib.nullcontext()
+
+    def asarray(self, rows: Any) -> np.ndarray:
+        """Convert nested numbers (any tier, ints, Fractions, strings) to this tier's array."""
+        source = np.asarray(rows, dtype=object)
+        out = np.empty(source.shape, dtype=self.dtype)
+        with self.context():
+            for index, value in np.ndenumerate(source):
+                out[index] = self.scalar(value)
+        return out
+
+    def zeros(self, shape: tuple[int, ...]) -> np.ndarray:
+        out = np.empty(shape, dtype=self.dtype)
+        out[...] = self.scalar(0)
+        return out
+
+    def identity(self, n: int) -> np.ndarray:
+        out = self.zeros((n, n))
+        one = self.scalar(1)
+        for i in range(n):
+            out[i, i] = one
+        return out
+
+    def describe(self) -> str:
+        return self.name
+
+    # --- comparisons --------------------------------------------------------------------
+    def max_abs(self, array: np.ndarray) -> float:
+        """Largest absolute entry, as a float (for reporting only)."""
+        if array.size == 0:
+            return 0.0
+        return max(abs(float(to_fraction(v))) for v in array.flat)
+
+    # --- real linear algebra ------------------------------------------------------------
+    def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        raise NotImplementedError
+
+    def pinv(self, matrix: np.ndarray, tol: float | None = None) -> np.ndarray:
+        raise NotImplementedError
+
+    def min_norm_solve(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Minimal-norm least-squares solution ``matrix^+ rhs`` (rank-deficient systems too)."""
+        with self.context():
+            return self.pinv(matrix, tol) @ rhs
+
+    def __repr__(self) -> str:
+        return f"<tier {self.describe()}>"
+
+
+class Float64Tier(Tier):
+    """numpy float64; fast, never trusted alone."""
+
+    name = "float64"
+
+    @property
+    def dtype(self) -> Any:
+        return np.float64
+
+    def scalar(self, value: Any) -> float:
+        if isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(value, bool):
+            return float(value)
+        if _is_mpf(value):
+            return float(value)
+        if isinstance(value, flint.arb):
+            return float(value.mid())
+        return float(to_fraction(value))
+
+    def asarray(self, rows: Any) -> np.ndarray:
+        source = np.asarray(rows, dtype=object)
+        out = np.empty(source.shape, dtype=np.float64)
+        for index, value in np.ndenumerate(source):
+            out[index] = self.scalar(value)
+        return out
+
+    def _tol(self, sigma: np.ndarray, shape: tuple[int, int], tol: float | None) -> float:
+        if tol is not None:
+            return tol
+        top = float(sigma[0]) if sigma.size else 0.0
+        return max(shape) * np.finfo(np.float64).eps * top
+
+    def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        if matrix.size == 0:
+            return 0
+        sigma = np.linalg.svd(matrix, compute_uv=False)
+        return int((sigma > self._tol(sigma, matrix.shape, tol)).sum())
+
+    def pinv(self, matrix: np.ndarray, tol: float | None = None) -> np.ndarray:
+        if matrix.size == 0:
+            return np.zeros(matrix.shape[::-1])
+        u, sigma, vt = np.linalg.svd(matrix, full_matrices=False)
+        cut = self._tol(sigma, matrix.shape, tol)
+        inv = np.array([1.0 / s if s > cut else 0.0 for s in sigma])
+        return (vt.T * inv) @ u.T
+
+    def max_abs(self, array: np.ndarray) -> float:
+        return float(np.max(np.abs(array))) if array.size else 0.0
+
+
+class MpTier(Tier):
+    """mpmath at a chosen number of digits, in a private context."""
+
+    name = "mp"
+
+    def __init__(self, dps: int = 50):
+        if dps < 5:
+            raise ValueError("mp tier needs at least 5 digits")
+        self.ctx = mpmath.MPContext()
+        self.ctx.dps = int(dps)
+        self.dps = int(dps)
+
+    def describe(self) -> str:
+        return f"mp(dps={self.dps})"
+
+    def scalar(self, value: Any) -> Any:
+        if _is_mpf(value):
+            return self.ctx.mpf(value)
+        if isinstance(value, (float, np.floating)):
+            return self.ctx.mpf(float(value))
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+            return self.ctx.mpf(int(value))
+        fraction = to_fraction(value)
+        return self.ctx.mpf(fraction.numerator) / fraction.denominator
+
+    def _svd(self, matrix: np.ndarray):
+        mat = self.ctx.matrix(matrix.tolist())
+        u, s, v = self.ctx.svd_r(mat, full_matrices=False)
+        return u, [s[i] for i in range(s.rows)], v
+
+    def _cut(self, sigma: list, shape: tuple[int, int], tol: float | None) -> Any:
+        if tol is not None:
+            return self.ctx.mpf(tol)
+        top = sigma[0] if sigma else self.ctx.mpf(0)
+        return max(shape) * self.ctx.eps * top
+
+    def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        if matrix.size == 0:
+            return 0
+        _, sigma, _ = self._svd(matrix)
+        cut = self._cut(sigma, matrix.shape, tol)
+        return sum(1 for s in sigma if s > cut)
+
+    def pinv(self, matrix: np.ndarray, tol: float | None = None) -> np.ndarray:
+        rows, cols = matrix.shape
+        if matrix.size == 0:
+            return self.zeros((cols, rows))
+        u, sigma, v = self._svd(matrix)
+        cut = self._cut(sigma, matrix.shape, tol)
+        out = self.zeros((cols, rows))
+        for t, s in enumerate(sigma):
+            if s <= cut:
+                continue
+            inv = 1 / s
+            for i in range(cols):
+                vi = v[t, i] * inv
+                for j in range(rows):
+                    out[i, j] += vi * u[j, t]
+        return out
+
+
+def _flint_rows(matrix: np.ndarray) -> list[list[Any]]:
+    return [[value for value in row] for row in matrix]
+
+
+class ExactTier(Tier):
+    """Rationals through python-flint ``fmpq``; ranks and pseudoinverses are exact."""
+
+    name = "exact"
+    is_exact = True
+    certified = True
+
+    def scalar(self, value: Any) -> flint.fmpq:
+        if isinstance(value, flint.fmpq):
+            return value
+        fraction = to_fraction(value)
+        return flint.fmpq(fraction.numerator, fraction.denominator)
+
+    def to_flint(self, matrix: np.ndarray) -> flint.fmpq_mat:
+        rows, cols = matrix.shape
+        return flint.fmpq_mat(rows, cols, [self.scalar(v) for v in matrix.flat])
+
+    def from_flint(self, matrix: flint.fmpq_mat) -> np.ndarray:
+        out = np.empty((matrix.nrows(), matrix.ncols()), dtype=object)
+        for i in range(matrix.nrows()):
+            for j in range(matrix.ncols()):
+                out[i, j] = matrix[i, j]
+        return out
+
+    def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        if matrix.size == 0:
+            return 0
+        return int(self.to_flint(matrix).rank())
+
+    def pivot_columns(self, matrix: np.ndarray) -> list[int]:
+        """Pivot columns of the reduced row echelon form (exact)."""
+        if matrix.size == 0:
+            return []
+        reduced, rank = self.to_flint(matrix).rref()
+        pivots = []
+        col = 0
+        for row in range(rank):
+            while reduced[row, col] == 0:
+                col += 1
+            pivots.append(col)
+        return pivots
+
+    def full_rank_factorization(self, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``matrix = F G`` with F the pivot columns (full column rank) and G the nonzero rref rows."""
+        rows, cols = matrix.shape
+        reduced, rank = self.to_flint(matrix).rref()
+        pivots = self.pivot_columns(matrix)
+        left = matrix[:, pivots]
+        right = np.empty((rank, cols), dtype=object)
+        for i in range(rank):
+            for j in range(cols):
+                right[i, j] = reduced[i, j]
+        return left, right
+
+    def pinv(self, matrix: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Exact Moore-Penrose inverse ``G^T (G G^T)^-1 (F^T F)^-1 F^T`` from ``matrix = F G``."""
+        rows, cols = matrix.shape
+        if matrix.size == 0 or self.rank(matrix) == 0:
+            return self.zeros((cols, rows))
+        left, right = self.full_rank_factorization(matrix)
+        f = self.to_flint(left)
+        g = self.to_flint(right)
+        middle = (g * g.transpose()).inv() * (f.transpose() * f).inv()
+        return self.from_flint(g.transpose() * middle * f.transpose())
+
+    def max_abs(self, array: np.ndarray) -> float:
+        return float(max((abs(to_fraction(v)) for v in array.flat), default=0))
+
+
+class BallTier(Tier):
+    """python-flint ``arb`` balls at a chosen binary precision: certified enclosures."""
+
+    name = "ball"
+    certified = True
+
+    def __init__(self, prec: int = 200):
+        if prec < 30:
+            raise ValueError("ball tier needs at least 30 bits")
+        self.prec = int(prec)
+
+    def describe(self) -> str:
+        return f"ball(prec={self.prec})"
+
+    @contextlib.contextmanager
+    def context(self) -> Iterator[None]:
+        with flint.ctx.workprec(self.prec):
+            yield
+
+    def scalar(self, value: Any) -> flint.arb:
+        with self.context():
+            if isinstance(value, flint.arb):
+                return +value
+            if isinstance(value, (float, np.floating)):
+                return flint.arb(float(value))
+            fraction = to_fraction(value)
+            return flint.arb(flint.fmpq(fraction.numerator, fraction.denominator))
+
+    def to_flint(self, matrix: np.ndarray) -> flint.arb_mat:
+        rows, cols = matrix.shape
+        with self.context():
+            return flint.arb_mat(rows, cols, [self.scalar(v) for v in matrix.flat])
+
+    def from_flint(self, matrix: flint.arb_mat) -> np.ndarray:
+        out = np.empty((matrix.nrows(), matrix.ncols()), dtype=object)
+        for i in range(matrix.nrows()):
+            for j in range(matrix.ncols()):
+                out[i, j] = matrix[i, j]
+        return out
+
+    def is_exact_array(self, matrix: np.ndarray) -> bool:
+        return all(v.rad() == 0 for v in matrix.flat)
+
+    def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        """Rank of the midpoint matrix, decided exactly (valid for radius-0 input)."""
+        return EXACT.rank(EXACT.asarray(matrix))
+
+    def pinv(self, matrix: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Certified enclosure of the Moore-Penrose inverse.
+
+        The pivot columns are chosen exactly on the midpoints; with ``F`` those columns,
+        ``G = (F^T F)^-1 F^T M`` and ``M^+ = G^T (G G^T)^-1 (F^T F)^-1 F^T``, every inverse
+        certified by arb.  The enclosure is rigorous for radius-0 input; for wider balls
+        it assumes the rank is constant across the balls (true whenever it is full).
+        """
+        rows, cols = matrix.shape
+        if matrix.size == 0:
+            return self.zeros((cols, rows))
+        pivots = EXACT.pivot_columns(EXACT.asarray(matrix))
+        if not pivots:
+            return self.zeros((cols, rows))
+        with self.context():
+            m = self.to_flint(matrix)
+            f = self.to_flint(matrix[:, pivots])
+            ft = f.transpose()
+            gram_f = ft * f
+            g = gram_f.solve(ft * m)
+            gt = g.transpose()
+            result = gt * (g * gt).solve(gram_f.solve(ft))
+            return self.from_flint(result)
+
+    def max_radius(self, array: np.ndarray) -> float:
+        return max((float(v.rad()) for v in array.flat), default=0.0)
+
+
+FLOAT64 = Float64Tier()
+EXACT = ExactTier()
+
+
+def mp_tier(dps: int = 50) -> MpTier:
+    """An mp tier at ``dps`` decimal digits (a fresh private context)."""
+    return MpTier(dps)
+
+
+def ball_tier(prec: int = 200) -> BallTier:
+    """A ball tier at ``prec`` bits."""
+    return BallTier(prec)
+
+
+def tier_by_name(name: str, *, dps: int = 50, prec: int = 200) -> Tier:
+    """Look a tier up by its name: float64, mp, exact or ball."""
+    if name == "float64":
+        return FLOAT64
+    if name == "exact":
+        return EXACT
+    if name == "mp":
+        return mp_tier(dps)
+    if name == "ball":
+        return ball_tier(prec)
+    raise ValueError(f"unknown tier {name!r}; choose one of {', '.join(TIER_NAMES)}")

@@ -1,0 +1,215 @@
+"""``dqverify``: the command line.
+
+Exit codes (a versioned contract, DESIGN.md): 0 every verdict is as expected, 1 some verdict
+differs from its expected verdict, 2 usage or input error.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Sequence
+
+from .junit import junit_xml
+from .model import CheckContext, Verdict
+from .registry import PAPERS, UnknownClaim, default_registry
+from .runner import results_document, run_claims
+
+__all__ = ["main", "write_atomic"]
+
+EXIT_OK, EXIT_DIFFERS, EXIT_USAGE = 0, 1, 2
+
+_EPILOG = """\
+verdicts:
+  PROVED        holds symbolically or exactly for every instance in the stated scope
+  CONFIRMED     holds on every sampled instance (exact or high precision)
+  REFUTED       a counterexample exists; it is stored in the results
+  INCONCLUSIVE  ran out of time or precision, or float64 alone
+  VACUOUS       no sampled instance met the hypotheses
+  NOT_CHECKED   no check yet
+
+exit codes: 0 all verdicts as expected, 1 a verdict differs, 2 usage or input error
+
+examples:
+  dqverify list --paper axyb
+  dqverify check --paper axyb --json results.json
+  dqverify check --claim axyb:thm2.2 --claim axyb:lem2.9 --seed 7
+  dqverify check --quick --junit junit.xml
+"""
+
+
+class UsageError(Exception):
+    """Bad arguments or input: one line on stderr, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
+        self.print_usage(sys.stderr)
+        raise SystemExit(f"dqverify: error: {message}") from None
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path``, then rename it into place."""
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise UsageError(f"cannot write {path}: directory {directory} does not exist")
+    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        raise
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="dqverify",
+        description="Verification suite and reference oracle for dual quaternion matrix equations. "
+                    "Checks the numbered statements of three papers (axyb, dqsys, sdqo) mechanically.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_EPILOG,
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    check = sub.add_parser("check", help="run the checks and compare every verdict with its expected verdict",
+                           formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
+    check.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
+    check.add_argument("--claim", action="append", default=[], metavar="ID",
+                       help="only this claim (repeatable), e.g. axyb:thm2.2")
+    check.add_argument("--quick", action="store_true",
+                       help="smaller sizes and fewer samples (the scope in the results says which)")
+    check.add_argument("--json", metavar="FILE", type=Path, help="write the results (schema dqverify.results/1)")
+    check.add_argument("--junit", metavar="FILE", type=Path, help="write JUnit XML, one test case per claim")
+    check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
+    check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+
+    lister = sub.add_parser("list", help="print claim ids, titles and expected verdicts")
+    lister.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
+    return parser
+
+
+def _select(args: argparse.Namespace):
+    registry = default_registry()
+    if args.claim:
+        try:
+            claims = registry.closure(args.claim)
+        except UnknownClaim as error:
+            raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
+        if args.paper:
+            claims = [c for c in claims if c.paper == args.paper]
+    elif args.paper:
+        claims = registry.for_paper(args.paper)
+    else:
+        claims = list(registry.claims)
+    return registry, claims
+
+
+def _command_list(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    registry = default_registry()
+    claims = registry.for_paper(args.paper) if args.paper else list(registry.claims)
+    table = Table(title=f"{len(claims)} claims", show_lines=False)
+    table.add_column("id", no_wrap=True)
+    table.add_column("title")
+    table.add_column("expected", no_wrap=True)
+    for claim in claims:
+        table.add_row(claim.id, claim.title, claim.expected.value)
+    Console(width=140).print(table)
+    return EXIT_OK
+
+
+def _command_check(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.table import Table
+
+    for target in (args.json, args.junit):
+        if target is not None and not (target.parent if str(target.parent) else Path(".")).is_dir():
+            raise UsageError(f"cannot write {target}: directory {target.parent} does not exist")
+    registry, claims = _select(args)
+    context = CheckContext(seed=args.seed, quick=args.quick)
+    err = Console(stderr=True)
+    out = Console(width=140)
+    show = not args.no_progress and err.is_terminal
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                  TimeElapsedColumn(), console=err, disable=not show, transient=True) as progress:
+        task = progress.add_task("checking", total=len(claims))
+
+        def on_start(claim, index, total):
+            progress.update(task, description=f"checking {claim.id}")
+
+        def on_done(outcome):
+            progress.advance(task)
+            if not show and not args.no_progress:
+                mark = "ok " if outcome.as_expected else "DIFF"
+                print(f"[{mark}] {outcome.claim.id:<28} {outcome.verdict.value:<12} ({outcome.seconds:.1f}s)",
+                      file=sys.stderr, flush=True)
+
+        run = run_claims(registry, claims, context, progress=on_start, done=on_done)
+
+    options = {"paper": args.paper, "claim": args.claim}
+    document = results_document(run, options)
+    if args.json is not None:
+        write_atomic(args.json, json.dumps(document, indent=1, sort_keys=True) + "\n")
+    if args.junit is not None:
+        write_atomic(args.junit, junit_xml(document))
+
+    table = Table(title=f"dqverify check: {len(run.outcomes)} claims, seed {run.seed}"
+                        f"{', quick' if run.quick else ''}, {run.seconds:.1f}s")
+    table.add_column("paper")
+    for verdict in Verdict:
+        table.add_column(verdict.value, justify="right")
+    for paper, row in run.counts().items():
+        table.add_row(paper, *[str(row[v.value]) for v in Verdict])
+    out.print(table)
+    unexpected = run.unexpected()
+    if unexpected:
+        diff = Table(title="verdicts that differ from the expected ones", title_style="bold red")
+        diff.add_column("claim")
+        diff.add_column("expected")
+        diff.add_column("got")
+        diff.add_column("reason")
+        for o in unexpected:
+            diff.add_row(o.claim.id, o.claim.expected.value, o.verdict.value, o.decision.reason)
+        out.print(diff)
+        return EXIT_DIFFERS
+    out.print("every verdict is as expected")
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return EXIT_USAGE
+        if args.command == "list":
+            return _command_list(args)
+        return _command_check(args)
+    except UsageError as error:
+        print(f"dqverify: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    except SystemExit as stop:
+        if isinstance(stop.code, str):
+            print(stop.code, file=sys.stderr)
+            return EXIT_USAGE
+        return int(stop.code or 0)
+    except KeyboardInterrupt:
+        print("dqverify: interrupted; nothing was written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,231 @@
+"""The claim model: claims, checks, check results and how verdicts are computed.
+
+A verdict is never typed in.  Each check returns a :class:`CheckResult` with an outcome;
+:func:`combine` turns the outcomes of a claim's checks (or the verdicts of its parts)
+into the claim's verdict.  Only the *expected* verdict, the theorem-check CI contract,
+is recorded by hand.
+
+Combination rules (in this order):
+
+1. no checks and no parts: NOT_CHECKED;
+2. any deciding or corroborating check found a counterexample: REFUTED;
+3. any check ran out of time or precision: INCONCLUSIVE;
+4. every deciding check met no instance satisfying the hypotheses: VACUOUS;
+   some but not all did: INCONCLUSIVE (part of the statement was never exercised);
+5. a float64 check never confirms alone: if every passing deciding check is float64,
+   INCONCLUSIVE (numerical honesty);
+6. every deciding check proved its statement over its scope: PROVED;
+7. otherwise CONFIRMED.
+
+>>> combine([CheckResult("proved", "m,n <= 3", "symbolic")]).verdict
+<Verdict.PROVED: 'PROVED'>
+>>> combine([CheckResult("confirmed", "20 samples", "float64")]).verdict
+<Verdict.INCONCLUSIVE: 'INCONCLUSIVE'>
+"""
+from __future__ import annotations
+
+import enum
+import hashlib
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+__all__ = [
+    "Verdict",
+    "OUTCOMES",
+    "METHODS",
+    "CheckResult",
+    "Check",
+    "Claim",
+    "CheckContext",
+    "Decision",
+    "combine",
+    "combine_parts",
+]
+
+
+class Verdict(str, enum.Enum):
+    PROVED = "PROVED"
+    CONFIRMED = "CONFIRMED"
+    REFUTED = "REFUTED"
+    INCONCLUSIVE = "INCONCLUSIVE"
+    VACUOUS = "VACUOUS"
+    NOT_CHECKED = "NOT_CHECKED"
+
+
+OUTCOMES = ("proved", "confirmed", "refuted", "inconclusive", "vacuous")
+METHODS = ("symbolic", "exact", "ball", "mp", "float64")
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """What one check found.
+
+    ``outcome`` is one of :data:`OUTCOMES`; ``scope`` says exactly what was covered
+    (sizes, sample counts, seeds, tiers); ``evidence`` is JSON-serializable detail;
+    ``counterexample`` is a replayable instance when the outcome is ``refuted``.
+    """
+
+    outcome: str
+    scope: str
+    method: str
+    evidence: dict = field(default_factory=dict)
+    counterexample: dict | None = None
+    instances: int = 0
+    reason: str = ""
+
+    def __post_init__(self) -> None:
+        if self.outcome not in OUTCOMES:
+            raise ValueError(f"unknown outcome {self.outcome!r}")
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}")
+        if self.outcome == "refuted" and not self.counterexample:
+            raise ValueError("a refuted check must carry its counterexample")
+
+
+@dataclass(frozen=True)
+class CheckContext:
+    """Run settings handed to every check.  Randomness comes only from :meth:`rng`."""
+
+    seed: int = 0
+    quick: bool = False
+
+    def derived_seed(self, *labels: str) -> int:
+        """A seed derived from the run seed and the labels (stable across runs and machines)."""
+        text = "\x1f".join([str(self.seed), *labels]).encode()
+        return int.from_bytes(hashlib.sha256(text).digest()[:8], "big")
+
+    def rng(self, *labels: str) -> np.random.Generator:
+        """A private generator; the global random state is never used."""
+        return np.random.default_rng(self.derived_seed(*labels))
+
+
+@dataclass(frozen=True)
+class Check:
+    """A named procedure that decides (``role='decide'``) or corroborates a claim.
+
+    A corroborating check can refute a claim or make it inconclusive, but it does not
+    weaken a proof: it extends evidence (for example, exact samples beyond the sizes
+    a symbolic proof covered).
+    """
+
+    name: str
+    method: str
+    run: Callable[[CheckContext], CheckResult]
+    description: str = ""
+    role: str = "decide"
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}")
+        if self.role not in ("decide", "corroborate"):
+            raise ValueError(f"unknown role {self.role!r}")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One statement of a paper, as printed or corrected.
+
+    ``id`` is ``<paper>:<label>[/<variant>]``.  ``reading`` records how the OCR'd text was
+    read where it is garbled.  ``parts`` names sub-claims whose verdicts make this one's.
+    """
+
+    id: str
+    title: str
+    statement: str
+    expected: Verdict
+    checks: tuple[Check, ...] = ()
+    uses: tuple[str, ...] = ()
+    parts: tuple[str, ...] = ()
+    form: str = "printed"
+    reading: str = ""
+    hypotheses: tuple[str, ...] = ()
+    pending: str = ""
+
+    @property
+    def paper(self) -> str:
+        return self.id.split(":", 1)[0]
+
+    @property
+    def label(self) -> str:
+        return self.id.split(":", 1)[1].split("/", 1)[0]
+
+    @property
+    def variant(self) -> str:
+        rest = self.id.split(":", 1)[1]
+        return rest.split("/", 1)[1] if "/" in rest else ""
+
+
+@dataclass(frozen=True)
+class Decision:
+    verdict: Verdict
+    scope: str
+    reason: str = ""
+
+
+def combine(results: Sequence[CheckResult], roles: Sequence[str] | None = None) -> Decision:
+    """Compute a verdict from check results (rules in the module docstring)."""
+    if not results:
+        return Decision(Verdict.NOT_CHECKED, "no check yet", "no check is registered")
+    roles = list(roles) if roles is not None else ["decide"] * len(results)
+    deciding = [r for r, role in zip(results, roles) if role == "decide"]
+    scope = "; ".join(f"[{r.method}] {r.scope}" for r in results)
+    refuted = [r for r in results if r.outcome == "refuted"]
+    if refuted:
+        return Decision(Verdict.REFUTED, scope, refuted[0].reason or "a counterexample was found")
+    stuck = [r for r in results if r.outcome == "inconclusive"]
+    if stuck:
+        return Decision(Verdict.INCONCLUSIVE, scope, stuck[0].reason or "a check could not decide")
+    if not deciding:
+        return Decision(Verdict.INCONCLUSIVE, scope, "only corroborating checks ran")
+    vacuous = [r for r in deciding if r.outcome == "vacuous"]
+    if len(vacuous) == len(deciding):
+        return Decision(Verdict.VACUOUS, scope, "no instance met the hypotheses")
+    if vacuous:
+        return Decision(Verdict.INCONCLUSIVE, scope, "some deciding checks met no instance of their hypotheses")
+    if all(r.method == "float64" for r in deciding):
+        return Decision(Verdict.INCONCLUSIVE, scope, "float64 alone never confirms; no higher tier agreed")
+    if all(r.outcome == "proved" for r in deciding):
+        return Decision(Verdict.PROVED, scope)
+    return Decision(Verdict.CONFIRMED, scope)
+
+
+_ORDER = [Verdict.REFUTED, Verdict.INCONCLUSIVE, Verdict.NOT_CHECKED, Verdict.VACUOUS, Verdict.CONFIRMED, Verdict.PROVED]
+
+
+def combine_parts(part_verdicts: dict[str, Verdict]) -> Decision:
+    """Verdict of a claim made of parts: the weakest part decides.
+
+    >>> combine_parts({"a": Verdict.PROVED, "b": Verdict.CONFIRMED}).verdict
+    <Verdict.CONFIRMED: 'CONFIRMED'>
+    """
+    if not part_verdicts:
+        return Decision(Verdict.NOT_CHECKED, "no parts")
+    weakest = min(part_verdicts.values(), key=_ORDER.index)
+    scope = "the conjunction of its parts: " + ", ".join(f"{k} {v.value}" for k, v in part_verdicts.items())
+    reason = ""
+    if weakest is not Verdict.PROVED:
+        reason = "weakest part: " + ", ".join(k for k, v in part_verdicts.items() if v is weakest)
+    return Decision(weakest, scope, reason)
+
+
+def jsonable(value: Any) -> Any:
+    """Convert evidence values to plain JSON (Fractions become strings)."""
+    from fractions import Fraction
+
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if isinstance(value, Fraction):
+        return str(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, enum.Enum):
+        return value.value
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)

@@ -1,0 +1,1 @@
+"""One module per paper; each exposes ``claims()`` and ``NUMBERED_STATEMENTS``."""

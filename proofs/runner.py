@@ -1,0 +1,201 @@
+"""Run claims, compute verdicts, propagate along ``uses``, and build the results document."""
+from __future__ import annotations
+
+import datetime as _dt
+import platform
+import subprocess
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterable
+
+from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, combine, combine_parts, jsonable
+from .registry import Registry
+
+__all__ = ["ClaimOutcome", "RunResult", "run_claims", "results_document", "environment", "RESULTS_SCHEMA"]
+
+RESULTS_SCHEMA = "dqverify.results/1"
+_GOOD = (Verdict.PROVED, Verdict.CONFIRMED)
+
+
+@dataclass
+class ClaimOutcome:
+    claim: Claim
+    decision: Decision
+    checks: list[tuple[Check, CheckResult]] = field(default_factory=list)
+    seconds: float = 0.0
+    uses_status: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def verdict(self) -> Verdict:
+        return self.decision.verdict
+
+    @property
+    def as_expected(self) -> bool:
+        return self.decision.verdict is self.claim.expected
+
+
+@dataclass
+class RunResult:
+    outcomes: list[ClaimOutcome]
+    seed: int
+    quick: bool
+    seconds: float
+
+    def unexpected(self) -> list[ClaimOutcome]:
+        return [o for o in self.outcomes if not o.as_expected]
+
+    def counts(self) -> dict[str, dict[str, int]]:
+        table: dict[str, dict[str, int]] = {}
+        for o in self.outcomes:
+            row = table.setdefault(o.claim.paper, {v.value: 0 for v in Verdict})
+            row[o.verdict.value] += 1
+        return table
+
+
+def _run_check(check: Check, context: CheckContext) -> CheckResult:
+    try:
+        return check.run(context)
+    except Exception as error:  # a crashing check decides nothing; say why
+        detail = traceback.format_exception_only(type(error), error)[-1].strip()
+        return CheckResult("inconclusive", "the check raised an error", check.method,
+                           evidence={"error": detail}, reason=f"check {check.name} raised {detail}")
+
+
+def run_claims(
+    registry: Registry,
+    claims: Iterable[Claim],
+    context: CheckContext,
+    progress: Callable[[Claim, int, int], None] | None = None,
+    done: Callable[[ClaimOutcome], None] | None = None,
+) -> RunResult:
+    """Run ``claims`` (parts first), then compute verdicts and the status of their ``uses``."""
+    ordered = list(claims)
+    ordered.sort(key=lambda c: bool(c.parts))        # parts before the claims made of them
+    start = time.perf_counter()
+    decided: dict[str, ClaimOutcome] = {}
+    for index, claim in enumerate(ordered):
+        if progress:
+            progress(claim, index, len(ordered))
+        began = time.perf_counter()
+        if claim.parts:
+            verdicts = {p: decided[p].verdict for p in claim.parts if p in decided}
+            decision = combine_parts(verdicts)
+            outcome = ClaimOutcome(claim, decision)
+        else:
+            pairs = [(check, _run_check(check, context)) for check in claim.checks]
+            decision = combine([r for _, r in pairs], [c.role for c, _ in pairs])
+            outcome = ClaimOutcome(claim, decision, pairs)
+        outcome.seconds = time.perf_counter() - began
+        decided[claim.id] = outcome
+        if done:
+            done(outcome)
+    for outcome in decided.values():
+        for used in outcome.claim.uses:
+            if used in decided:
+                outcome.uses_status[used] = decided[used].verdict.value
+            else:
+                registry.get(used)          # must exist; lint also checks this
+                outcome.uses_status[used] = "not run"
+    by_registry = [decided[c.id] for c in registry.claims if c.id in decided]
+    return RunResult(by_registry, context.seed, context.quick, time.perf_counter() - start)
+
+
+def _git_revision() -> str:
+    try:
+        root = Path(__file__).resolve().parent.parent
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        if out.returncode == 0:
+            dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                                   capture_output=True, text=True, timeout=5).stdout.strip()
+            return out.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return "unknown"
+
+
+def environment() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    versions = {}
+    for package in ("sympy", "mpmath", "numpy", "scipy", "python-flint"):
+        try:
+            versions[package] = version(package)
+        except PackageNotFoundError:
+            versions[package] = "missing"
+    try:
+        own = version("dqverify")
+    except PackageNotFoundError:
+        own = "source"
+    return {
+        "dqverify": own,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "packages": versions,
+        "git_revision": _git_revision(),
+    }
+
+
+def _outcome_record(outcome: ClaimOutcome) -> dict:
+    claim = outcome.claim
+    checks = []
+    for check, result in outcome.checks:
+        checks.append({
+            "name": check.name,
+            "method": check.method,
+            "role": check.role,
+            "description": check.description,
+            "outcome": result.outcome,
+            "scope": result.scope,
+            "instances": result.instances,
+            "reason": result.reason,
+            "evidence": jsonable(result.evidence),
+            "counterexample": jsonable(result.counterexample),
+        })
+    counterexample = next((c["counterexample"] for c in checks if c["counterexample"]), None)
+    weak = {k: v for k, v in outcome.uses_status.items() if v not in (Verdict.PROVED.value, Verdict.CONFIRMED.value)}
+    return {
+        "id": claim.id,
+        "paper": claim.paper,
+        "label": claim.label,
+        "variant": claim.variant,
+        "title": claim.title,
+        "statement": claim.statement,
+        "form": claim.form,
+        "reading": claim.reading,
+        "hypotheses": list(claim.hypotheses),
+        "verdict": outcome.verdict.value,
+        "expected": claim.expected.value,
+        "as_expected": outcome.as_expected,
+        "scope": outcome.decision.scope,
+        "reason": outcome.decision.reason or claim.pending,
+        "methods": sorted({c["method"] for c in checks}),
+        "uses": list(claim.uses),
+        "uses_status": outcome.uses_status,
+        "rests_on_unverified": sorted(weak),
+        "parts": list(claim.parts),
+        "evidence": checks,
+        "counterexample": counterexample,
+    }
+
+
+def results_document(run: RunResult, options: dict) -> dict:
+    """The ``dqverify.results/1`` document.  Only ``generated`` and ``timing`` vary between
+    runs with the same seed; everything else is deterministic."""
+    return {
+        "schema": RESULTS_SCHEMA,
+        "generated": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "environment": environment(),
+        "seed": run.seed,
+        "quick": run.quick,
+        "options": options,
+        "summary": {
+            "claims": len(run.outcomes),
+            "unexpected": [o.claim.id for o in run.unexpected()],
+            "counts": run.counts(),
+        },
+        "claims": [_outcome_record(o) for o in run.outcomes],
+        "timing": {"total_seconds": round(run.seconds, 3),
+                   "claims": {o.claim.id: round(o.seconds, 3) for o in run.outcomes}},
+    }

@@ -1,0 +1,1 @@
+"""Verification reports rendered from the results JSON (HTML, LaTeX/PDF: issue #6)."""

@@ -1,0 +1,56 @@
+"""Exact dual quaternion algebra on SymPy (the ``symbolic`` tier of dqverify).
+
+Quaternion and dual quaternion matrices are immutable values built from real
+``sympy.ImmutableMatrix`` components; conventions come from :mod:`numeric.conventions`.
+"""
+from symbolic.dualquaternion import DualQuaternionMatrix
+from symbolic.quaternion import QuaternionMatrix, hamilton_product, unit_quaternion
+from symbolic.structures import (
+    H1,
+    H2,
+    H_D,
+    N1_PRINTED_SIGNS,
+    N2_OCR_SIGNS,
+    N2_PRINTED_SIGNS,
+    N3_PRINTED_SIGNS,
+    antisymmetric_tilde,
+    block_diag,
+    conjugation_sign_matrix,
+    generic_antisymmetric,
+    generic_symmetric,
+    hermitian_hat,
+    is_zero_matrix,
+    printed_N1,
+    printed_N2,
+    printed_N3,
+    sign_matrix,
+    symmetric_tilde,
+    vec_r,
+)
+
+__all__ = [
+    "QuaternionMatrix",
+    "DualQuaternionMatrix",
+    "hamilton_product",
+    "unit_quaternion",
+    "H1",
+    "H2",
+    "H_D",
+    "N1_PRINTED_SIGNS",
+    "N2_OCR_SIGNS",
+    "N2_PRINTED_SIGNS",
+    "N3_PRINTED_SIGNS",
+    "antisymmetric_tilde",
+    "block_diag",
+    "conjugation_sign_matrix",
+    "generic_antisymmetric",
+    "generic_symmetric",
+    "hermitian_hat",
+    "is_zero_matrix",
+    "printed_N1",
+    "printed_N2",
+    "printed_N3",
+    "sign_matrix",
+    "symmetric_tilde",
+    "vec_r",
+]
