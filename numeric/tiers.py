@@ -87,8 +87,10 @@ def to_fraction(value: Any) -> Fraction:
         man, exp = value.mid().man_exp()
         return Fraction(int(man)) * (Fraction(2) ** int(exp))
     if _is_mpf(value):
-        man, exp = value.man_exp
-        return Fraction(int(man)) * (Fraction(2) ** int(exp))
+        sign, man, exp, _ = value._mpf_
+        if not man and exp:
+            raise ValueError(f"non-finite value {value!r}")
+        return (-1 if sign else 1) * Fraction(int(man)) * (Fraction(2) ** int(exp))
     raise TypeError(f"cannot read {type(value).__name__} as an exact number")
 
 

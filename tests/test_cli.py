@@ -1,0 +1,115 @@
+"""The dqverify command line as a user runs it: exit codes, files, determinism, JUnit."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+
+import pytest
+
+from proofs import cli
+from proofs.model import Verdict
+from proofs.registry import Registry, default_registry
+
+FAST = ["--claim", "axyb:thm2.3", "--claim", "axyb:lem2.9", "--claim", "axyb:lem2.5", "--quick"]
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "proofs.cli", *args], capture_output=True, text=True, timeout=600)
+
+
+def test_list_shows_ids_and_expected_verdicts():
+    out = run_cli("list", "--paper", "axyb")
+    assert out.returncode == 0
+    assert "axyb:thm2.2" in out.stdout and "PROVED" in out.stdout and "NOT_CHECKED" in out.stdout
+
+
+def test_help_teaches():
+    out = run_cli("check", "--help")
+    assert out.returncode == 0
+    for word in ("--paper", "--claim", "--quick", "--json", "--junit", "--seed", "REFUTED", "exit codes"):
+        assert word in out.stdout
+
+
+def test_check_writes_results_and_junit(tmp_path):
+    results, junit = tmp_path / "r.json", tmp_path / "j.xml"
+    out = run_cli("check", *FAST, "--json", str(results), "--junit", str(junit), "--seed", "3")
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "Traceback" not in out.stderr
+    document = json.loads(results.read_text())
+    assert document["schema"] == "dqverify.results/1"
+    assert document["seed"] == 3
+    for key in ("python", "packages", "git_revision"):
+        assert key in document["environment"]
+    ids = [c["id"] for c in document["claims"]]
+    assert set(ids) == {"axyb:thm2.3", "axyb:lem2.9", "axyb:lem2.5", "axyb:lem2.5/(a)", "axyb:lem2.5/(b)",
+                        "axyb:lem2.5/(c)"}
+    for record in document["claims"]:
+        for key in ("id", "verdict", "expected", "scope", "statement", "evidence"):
+            assert key in record
+        assert record["verdict"] == record["expected"]
+        assert record["scope"]
+    tree = ET.parse(junit)
+    root = tree.getroot()
+    assert root.tag == "testsuites"
+    cases = root.findall("./testsuite/testcase")
+    assert len(cases) == len(ids)
+    assert all(c.get("name") and c.get("classname") and c.get("time") is not None for c in cases)
+    assert root.get("failures") == "0"
+
+
+def _strip_volatile(document):
+    document = dict(document)
+    document.pop("generated")
+    document.pop("timing")
+    return document
+
+
+def test_same_seed_gives_identical_results(tmp_path):
+    first, second = tmp_path / "a.json", tmp_path / "b.json"
+    for path in (first, second):
+        assert run_cli("check", *FAST, "--seed", "5", "--json", str(path)).returncode == 0
+    a, b = json.loads(first.read_text()), json.loads(second.read_text())
+    assert _strip_volatile(a) == _strip_volatile(b)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["check", "--claim", "axyb:nope"], "unknown claim id"),
+    (["check", "--paper", "nonsense"], "invalid choice"),
+    (["check", "--seed", "x"], "invalid int"),
+    (["frobnicate"], "invalid choice"),
+    (["check", "--claim", "axyb:thm2.3", "--json", "/nonexistent-dir/r.json"], "does not exist"),
+])
+def test_usage_errors_exit_2_with_one_line(args, message):
+    out = run_cli(*args)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    assert message in out.stderr
+    error_lines = [line for line in out.stderr.splitlines() if line.startswith("dqverify: error")]
+    assert len(error_lines) == 1
+
+
+def test_a_changed_verdict_exits_1(monkeypatch, tmp_path, capsys):
+    """Record a wrong expectation for one claim: check must exit 1 and name the claim."""
+    registry = default_registry()
+    claims = tuple(replace(c, expected=Verdict.REFUTED) if c.id == "axyb:thm2.3" else c for c in registry.claims)
+    monkeypatch.setattr(cli, "default_registry", lambda: Registry(claims))
+    junit = tmp_path / "j.xml"
+    code = cli.main(["check", "--claim", "axyb:thm2.3", "--quick", "--no-progress", "--junit", str(junit)])
+    assert code == 1
+    assert "axyb:thm2.3" in capsys.readouterr().out
+    root = ET.parse(junit).getroot()
+    assert root.get("failures") == "1"
+    assert root.find("./testsuite/testcase/failure") is not None
+
+
+def test_the_whole_axyb_paper_quick_is_as_expected(tmp_path):
+    """Every registered axyb claim decides as recorded (quick scope), in-process."""
+    results = tmp_path / "axyb.json"
+    assert cli.main(["check", "--paper", "axyb", "--quick", "--no-progress", "--json", str(results)]) == 0
+    document = json.loads(results.read_text())
+    decided = [c for c in document["claims"] if c["verdict"] != "NOT_CHECKED"]
+    assert len(decided) >= 12
+    assert {c["verdict"] for c in decided} <= {"PROVED", "CONFIRMED"}

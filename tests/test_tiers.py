@@ -1,0 +1,129 @@
+"""Every tier against the exact tier and against brute force (SymPy's exact pinv)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy
+from hypothesis import given
+from hypothesis import strategies as st
+
+from numeric import EXACT, FLOAT64, DQMatrix, mp_tier, tier_by_name, to_fraction
+from tests.strategies import dq_matrices, small_ints
+from tests.tiers_support import TIER_IDS, TIERS, assert_matches_exact
+
+
+@pytest.mark.parametrize("tier", TIERS, ids=TIER_IDS)
+def test_product_and_psi_agree_with_exact(tier):
+    rng = np.random.default_rng(11)
+    X, Z = DQMatrix.random_integer(3, 2, rng), DQMatrix.random_integer(2, 4, rng)
+    exact = X @ Z
+    ours = X.to_tier(tier) @ Z.to_tier(tier)
+    assert ours.tier is tier
+    assert_matches_exact(tier, ours.data, exact.data)
+    assert_matches_exact(tier, X.to_tier(tier).psi() @ Z.to_tier(tier).psi(), exact.psi())
+
+
+@pytest.mark.parametrize("tier", TIERS, ids=TIER_IDS)
+def test_conjugations_and_kron(tier):
+    rng = np.random.default_rng(12)
+    X = DQMatrix.random_integer(2, 3, rng)
+    Xt = X.to_tier(tier)
+    assert_matches_exact(tier, Xt.H.H.data, X.data)
+    for eta in "ijk":
+        assert_matches_exact(tier, Xt.eta_conjugate(eta).eta_conjugate(eta).data, X.data)
+    # A (x) I_k against numpy's kron on the exact components
+    for c in range(8):
+        want = np.kron(X.component(c), np.eye(2, dtype=int).astype(object))
+        assert_matches_exact(tier, Xt.kron_identity_right(2).component(c), want)
+        want = np.kron(np.eye(3, dtype=int).astype(object), X.component(c))
+        assert_matches_exact(tier, Xt.kron_identity_left(3).component(c), want)
+
+
+def test_matrices_are_immutable():
+    X = DQMatrix.zeros(2, 2)
+    with pytest.raises(AttributeError):
+        X.foo = 1
+    with pytest.raises(ValueError):
+        X.data[0, 0, 0] = 1
+
+
+def test_mp_precision_is_local():
+    import mpmath
+
+    before = mpmath.mp.dps
+    high = mp_tier(60)
+    third = high.scalar(1) / 3
+    assert mpmath.mp.dps == before
+    assert abs(to_fraction(third) - sympy.Rational(1, 3)) < sympy.Rational(1, 10**58)
+
+
+def test_ball_precision_is_restored():
+    import flint
+
+    before = flint.ctx.prec
+    tier = tier_by_name("ball", prec=300)
+    with tier.context():
+        assert flint.ctx.prec == 300
+    assert flint.ctx.prec == before
+
+
+def _rank_deficient_system(rng, m, n, r):
+    left = rng.integers(-3, 4, size=(m, r))
+    right = rng.integers(-3, 4, size=(r, n))
+    A = (left @ right) if r else np.zeros((m, n), dtype=int)
+    b = rng.integers(-3, 4, size=(m, 1))
+    return A.astype(object), b.astype(object)
+
+
+@pytest.mark.parametrize("tier", TIERS, ids=TIER_IDS)
+@pytest.mark.parametrize("shape", [(4, 3, 2), (3, 5, 1), (5, 5, 3), (2, 2, 0), (3, 3, 3)])
+def test_min_norm_solve_matches_sympy_pinv(tier, shape):
+    """Rank-deficient and inconsistent systems: tier answer == SymPy's exact pinv(A) b."""
+    m, n, r = shape
+    rng = np.random.default_rng(sum(shape))
+    A, b = _rank_deficient_system(rng, m, n, r)
+    reference = sympy.Matrix(A.tolist()).pinv() * sympy.Matrix(b.tolist())
+    reference = np.array([[to_fraction(str(v))] for v in reference], dtype=object)
+    x = tier.min_norm_solve(tier.asarray(A), tier.asarray(b))
+    assert_matches_exact(tier, x, reference, scale=100)
+
+
+@pytest.mark.parametrize("tier", TIERS, ids=TIER_IDS)
+def test_rank_in_every_tier(tier):
+    rng = np.random.default_rng(5)
+    for r in range(4):
+        A, _ = _rank_deficient_system(rng, 4, 4, r)
+        expected = sympy.Matrix(A.tolist()).rank()
+        assert tier.rank(tier.asarray(A)) == expected
+
+
+@given(dq_matrices(2, 3), dq_matrices(3, 2), small_ints)
+def test_psi_identities_exact(X, Z, lam):
+    """Paper axyb Theorem 2.2 in the exact tier, on Hypothesis-drawn integer matrices."""
+    assert ((X @ Z).psi() == X.psi() @ Z.psi()).all()
+    assert ((X @ Z).psi_c() == X.psi() @ Z.psi_c()).all()
+    assert (X.scale(lam).psi_c() == X.psi_c() * EXACT.scalar(lam)).all()
+
+
+@given(st.integers(1, 3), st.integers(1, 3), st.integers(0, 2**32 - 1))
+def test_tier_cross_agreement(m, n, seed):
+    """float64 and mp agree with each other to float64 accuracy on random products."""
+    rng = np.random.default_rng(seed)
+    X, Z = DQMatrix.random_integer(m, n, rng), DQMatrix.random_integer(n, 2, rng)
+    mp = mp_tier(30)
+    a = (X.to_tier(FLOAT64) @ Z.to_tier(FLOAT64))
+    b = (X.to_tier(mp) @ Z.to_tier(mp))
+    assert a.max_abs_difference(b) < 1e-12
+
+
+def test_from_entries_validates():
+    with pytest.raises(ValueError, match="components"):
+        DQMatrix.from_entries([[[1, 2, 3]]])
+    with pytest.raises(ValueError, match="different lengths"):
+        DQMatrix.from_entries([[[0] * 8, [0] * 8], [[0] * 8]])
+
+
+def test_psi_c_roundtrip():
+    rng = np.random.default_rng(3)
+    X = DQMatrix.random_integer(3, 2, rng)
+    assert DQMatrix.from_psi_c(X.psi_c(), EXACT) == X
