@@ -2,6 +2,7 @@
 pending, every `uses`/`parts` reference real, every numbered statement of the papers present."""
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -13,7 +14,18 @@ from proofs.registry import PAPERS, Registry, default_registry
 ID_PATTERN = re.compile(r"^(axyb|dqsys|sdqo):[a-z]+[0-9]+(\.[0-9]+)*(/.+)?$")
 PAPER_FILES = {"axyb": "000_012be04306e63811.txt", "dqsys": "001_f8653595ef0559e1.txt",
                "sdqo": "002_b9cadaf629cca398.txt"}
-PAPERS_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "papers"
+def _papers_dir() -> Path:
+    """The shared paper texts: $DQVERIFY_PAPERS, ../shared/papers beside the checkout, or /work/shared/papers."""
+    candidates = [os.environ.get("DQVERIFY_PAPERS", ""),
+                  Path(__file__).resolve().parents[1].parent / "shared" / "papers",
+                  Path("/work/shared/papers")]
+    for candidate in candidates:
+        if candidate and Path(candidate).is_dir():
+            return Path(candidate)
+    return Path(candidates[1])
+
+
+PAPERS_DIR = _papers_dir()
 KIND_PREFIX = {"Problem": "prob", "Definition": "def", "Lemma": "lem", "Theorem": "thm", "Corollary": "cor",
                "Proposition": "prop", "Remark": "rem", "Example": "ex", "Algorithm": "alg"}
 
