@@ -1,0 +1,224 @@
+"""Read dual quaternion matrices from the papers' notation and from problem JSON.
+
+Text notation (one or more assignments; ``#`` starts a comment)::
+
+    A = [ 0.83 - 0.37i + 0.16j - 0.39k, -0.64 - 0.64i + 0j - 0.43k ;
+          -0.76 - 0.25i + 0.58j - 0.14k, -0.27 - 0.96i - 0.03j + 0k ]
+      + [ 0.34 + 0.35i + 0.70j + 0.52k, 0.41 - 0.29i - 0.76j - 0.41k ;
+          -0.02 - 0.65i + 0.72j + 0.24k, 0.33 + 0.50i + 0.34j - 0.73k ] eps
+
+Entries are separated by ``,`` and rows by ``;``; the dual block is optional and is
+marked by ``eps`` (or ``ε``).  Numbers are read exactly as decimals or ratios.
+
+Problem JSON (``"schema": "dqverify.problem/1"``): ``"problem"`` and ``"matrices"`` mapping
+names to lists of rows whose entries are lists of 8 values (component order of
+:mod:`numeric.conventions`), each a JSON number or a string holding an exact decimal or
+rational.
+
+>>> parse_quaternion("0.83 - 0.37i + 0.16j - 0.39k")
+(Fraction(83, 100), Fraction(-37, 100), Fraction(4, 25), Fraction(-39, 100))
+>>> parse_quaternion("-k + 2")
+(Fraction(2, 1), Fraction(0, 1), Fraction(0, 1), Fraction(-1, 1))
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from .matrices import DQMatrix
+from .tiers import EXACT, Tier
+
+__all__ = ["NotationError", "parse_quaternion", "parse_text", "parse_problem_json", "read_problem",
+           "PROBLEM_SCHEMA", "format_dq_text"]
+
+PROBLEM_SCHEMA = "dqverify.problem/1"
+_TERM = re.compile(r"\s*([+-])?\s*((?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?(?:/\d+)?)?\s*\*?\s*([ijk])?\s*")
+
+
+class NotationError(ValueError):
+    """Input that cannot be read; the message says where and what to do."""
+
+
+def parse_quaternion(text: str) -> tuple[Fraction, Fraction, Fraction, Fraction]:
+    """Read ``a + bi + cj + dk`` (any order, terms may repeat, coefficients optional for units)."""
+    source = text.strip()
+    if not source:
+        raise NotationError("empty quaternion entry")
+    parts = [Fraction(0)] * 4
+    position = 0
+    seen = False
+    while position < len(source):
+        match = _TERM.match(source, position)
+        if not match or match.end() == position or (match.group(2) is None and match.group(3) is None):
+            raise NotationError(f"cannot read quaternion {text.strip()!r} at {source[position:position + 12]!r}")
+        sign, number, unit = match.groups()
+        if seen and sign is None:
+            raise NotationError(f"missing + or - between terms in {text.strip()!r}")
+        value = Fraction(number) if number is not None else Fraction(1)
+        if sign == "-":
+            value = -value
+        parts["1ijk".index(unit or "1")] += value
+        position = match.end()
+        seen = True
+    return tuple(parts)  # type: ignore[return-value]
+
+
+def _parse_block(body: str, name: str) -> list[list[tuple[Fraction, ...]]]:
+    rows = [row for row in body.split(";")]
+    matrix = []
+    for r, row in enumerate(rows):
+        entries = [e for e in row.split(",")]
+        if len(entries) == 1 and not entries[0].strip():
+            raise NotationError(f"{name}: row {r + 1} is empty")
+        try:
+            matrix.append([parse_quaternion(e) for e in entries])
+        except NotationError as error:
+            raise NotationError(f"{name}, row {r + 1}: {error}") from None
+    widths = {len(row) for row in matrix}
+    if len(widths) != 1:
+        raise NotationError(f"{name}: rows have different lengths {sorted(widths)}")
+    return matrix
+
+
+_ASSIGN = re.compile(r"([A-Za-z][A-Za-z0-9_]*)\s*=")
+_BLOCKS = re.compile(r"^\s*\[([^\[\]]*)\]\s*(?:\+\s*\[([^\[\]]*)\]\s*(?:eps|ε|epsilon|\\varepsilon)\s*)?$", re.S)
+
+
+def parse_text(text: str, tier: Tier = EXACT) -> dict[str, DQMatrix]:
+    """Read every ``NAME = [..] + [..] eps`` assignment of a text in the papers' notation."""
+    lines = [line.split("#", 1)[0] for line in text.splitlines()]
+    cleaned = "\n".join(lines)
+    matches = list(_ASSIGN.finditer(cleaned))
+    if not matches:
+        raise NotationError("no matrix found; write NAME = [ a + bi + cj + dk, ... ; ... ] + [ ... ] eps")
+    result: dict[str, DQMatrix] = {}
+    prefix = cleaned[:matches[0].start()].strip()
+    if prefix and not prefix.lower().startswith("problem"):
+        raise NotationError(f"unexpected text before the first matrix: {prefix[:30]!r}")
+    for index, match in enumerate(matches):
+        name = match.group(1)
+        if name.lower() == "problem":
+            continue
+        end = matches[index + 1].start() if index + 1 < len(matches) else len(cleaned)
+        body = cleaned[match.end():end]
+        if index + 1 < len(matches) and matches[index + 1].group(1).lower() == "problem":
+            pass
+        blocks = _BLOCKS.match(body)
+        if not blocks:
+            raise NotationError(f"{name}: expected [ ... ] optionally followed by + [ ... ] eps")
+        standard = _parse_block(blocks.group(1), name)
+        dual = _parse_block(blocks.group(2), name + " (dual part)") if blocks.group(2) is not None else None
+        if dual is not None and (len(dual), len(dual[0])) != (len(standard), len(standard[0])):
+            raise NotationError(f"{name}: standard part is {len(standard)}x{len(standard[0])} but dual part is "
+                                f"{len(dual)}x{len(dual[0])}")
+        entries = [[list(standard[i][j]) + (list(dual[i][j]) if dual else [0, 0, 0, 0])
+                    for j in range(len(standard[0]))] for i in range(len(standard))]
+        if name in result:
+            raise NotationError(f"{name} is given twice")
+        result[name] = DQMatrix.from_entries(entries, tier)
+    return result
+
+
+def _exact_value(value: Any, where: str) -> Fraction:
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise NotationError(f"{where}: {value!r} is not a number (use a JSON number or a string like \"-37/100\")")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise NotationError(f"{where}: non-finite value {value!r}")
+    try:
+        result = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
+    except (ValueError, ZeroDivisionError):
+        raise NotationError(f"{where}: {value!r} is not an exact decimal or rational") from None
+    return result
+
+
+def parse_problem_json(document: Any, tier: Tier = EXACT) -> tuple[str | None, dict[str, DQMatrix]]:
+    """Read a ``dqverify.problem/1`` document into named matrices."""
+    if not isinstance(document, dict):
+        raise NotationError("a problem file must be a JSON object")
+    schema = document.get("schema")
+    if schema != PROBLEM_SCHEMA:
+        raise NotationError(f"schema is {schema!r}; expected {PROBLEM_SCHEMA!r}")
+    matrices = document.get("matrices")
+    if not isinstance(matrices, dict) or not matrices:
+        raise NotationError("\"matrices\" must be an object mapping names to matrices")
+    result = {}
+    for name, rows in matrices.items():
+        if not isinstance(rows, list) or not rows or not all(isinstance(r, list) for r in rows):
+            raise NotationError(f"{name}: a matrix is a non-empty list of rows")
+        width = len(rows[0])
+        if width == 0:
+            raise NotationError(f"{name}: rows are empty")
+        entries = []
+        for i, row in enumerate(rows):
+            if len(row) != width:
+                raise NotationError(f"{name}: row {i + 1} has {len(row)} entries, row 1 has {width}")
+            out_row = []
+            for j, entry in enumerate(row):
+                if not isinstance(entry, list) or len(entry) != 8:
+                    raise NotationError(f"{name}[{i + 1},{j + 1}]: an entry is a list of 8 components")
+                out_row.append([_exact_value(v, f"{name}[{i + 1},{j + 1}]") for v in entry])
+            entries.append(out_row)
+        result[name] = DQMatrix.from_entries(entries, tier)
+    problem = document.get("problem")
+    return (problem if isinstance(problem, str) else None), result
+
+
+def read_problem(path: Path, tier: Tier = EXACT) -> tuple[str | None, dict[str, DQMatrix]]:
+    """Read a problem file, JSON or text notation, chosen by content."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as error:
+        raise NotationError(f"cannot read {path}: {error.strerror or error}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise NotationError(f"{path} is not UTF-8 text") from None
+    if text.lstrip().startswith("{"):
+        try:
+            document = json.loads(text)
+        except json.JSONDecodeError as error:
+            raise NotationError(f"{path}: malformed JSON at line {error.lineno}: {error.msg}") from None
+        return parse_problem_json(document, tier)
+    problem = None
+    first = re.search(r"^\s*problem\s*[:=]\s*([A-Za-z0-9_-]+)", text, re.M)
+    if first:
+        problem = first.group(1)
+        text = text[:first.start()] + text[first.end():]
+    return problem, parse_text(text, tier)
+
+
+def format_dq_text(X: DQMatrix, digits: int | None = None) -> str:
+    """The papers' notation for a matrix (exact rationals, or decimals to ``digits``)."""
+    from .tiers import to_fraction
+
+    def number(value: Any) -> str:
+        f = to_fraction(value)
+        if digits is None:
+            return str(f)
+        return f"{float(f):.{digits}g}" if digits <= 17 else _decimal(f, digits)
+
+    def quaternion(parts: list) -> str:
+        text = number(parts[0])
+        for unit, value in zip("ijk", parts[1:]):
+            s = number(value)
+            text += f" - {s[1:]}{unit}" if s.startswith("-") else f" + {s}{unit}"
+        return text
+
+    def block(offset: int) -> str:
+        m, n = X.shape
+        rows = [", ".join(quaternion([X.data[offset + c, i, j] for c in range(4)]) for j in range(n)) for i in range(m)]
+        return "[ " + " ;\n    ".join(rows) + " ]"
+
+    return f"{block(0)}\n  + {block(4)} eps"
+
+
+def _decimal(value: Fraction, digits: int) -> str:
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = digits + 5
+    return ctx.nstr(ctx.mpf(value.numerator) / value.denominator, digits)
