@@ -51,6 +51,7 @@ __all__ = [
     "exact_certificate",
     "residual_fr",
     "unknowns_from_vector",
+    "perturbation_norm_bound",
 ]
 
 #: Paper axyb, Theorem 3.5 as printed: N1 = diag[I, -I x 7].
@@ -182,7 +183,7 @@ def hermitian_projector(n: int, tier: Tier = EXACT) -> np.ndarray:
     with tier.context():
         gram_inv = [tier.scalar(1) / sum((v * v for v in H[:, k]), tier.scalar(0)) for k in range(H.shape[1])]
         scaled = H * tier.asarray(np.array(gram_inv, dtype=object))
-        return scaled @ H.T
+        return tier.matmul(scaled, H.T)
 
 
 # --- solutions ---------------------------------------------------------------------------------
@@ -248,7 +249,9 @@ def _numerical_consistency(tier: Tier, M: np.ndarray, c: np.ndarray, z: np.ndarr
 def _consistency(tier: Tier, M, c, z, certify: bool) -> tuple[bool, str, dict | None]:
     if tier.name in ("exact", "ball") or certify:
         cert = exact_certificate(M, c)
-        return cert["consistent"], "exact ranks over Q", cert
+        basis = "exact ranks over Q" if tier.name == "exact" else \
+            f"exact ranks over Q of the {tier.name} values (ball midpoints / binary floats, not the decimal input)"
+        return cert["consistent"], basis, cert
     return _numerical_consistency(tier, M, c, z), f"numerical test (5) in {tier.describe()}", None
 
 
@@ -286,7 +289,7 @@ def general_solution(A: DQMatrix, B: DQMatrix, C: DQMatrix, y: np.ndarray, form:
     M = coefficient_matrix(A, B, form)
     P = tier.pinv(M)
     with tier.context():
-        z = P @ rhs_vector(C) + (tier.identity(M.shape[1]) - P @ M) @ y
+        z = tier.matmul(P, rhs_vector(C)) + tier.matmul(tier.identity(M.shape[1]) - tier.matmul(P, M), y)
     return unknowns_from_vector(z, n, p, m, tier)
 
 
@@ -308,7 +311,7 @@ def solve_axyb_hermitian(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str = "cor
     k = H.shape[1]
     with tier.context():
         if form == "printed":
-            MH = np.hstack([M[:, :8 * n * n] @ H, M[:, 8 * n * n:] @ H])
+            MH = np.hstack([tier.matmul(M[:, :8 * n * n], H), tier.matmul(M[:, 8 * n * n:], H)])
             coords = tier.min_norm_solve(MH, c)
             X = hermitian_from_coordinates(coords[:k], n, tier)
             Y = hermitian_from_coordinates(coords[k:], n, tier)
@@ -317,10 +320,29 @@ def solve_axyb_hermitian(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str = "cor
             P = hermitian_projector(n, tier)
             zero = tier.zeros(P.shape)
             PP = np.block([[P, zero], [zero, P]])
-            MP = M @ PP
+            MP = tier.matmul(M, PP)
             z = tier.min_norm_solve(MP, c)
             X, Y = unknowns_from_vector(z, n, n, n, tier)
             system, solution_vector = MP, z
     consistent, basis, cert = _consistency(tier, system, c, solution_vector, certify)
     return AXYBSolution(X, Y, tier, consistent, basis, residual_fr(A, B, C, X, Y), form, True, cert,
                         {"system_shape": list(system.shape)})
+
+
+def perturbation_norm_bound(m: int, n: int, p: int, radius: Any, hermitian: bool = False):
+    """Upper bound of ``||[dU dV]||_2`` (times ``||H_D||_2 = sqrt 2`` for the Hermitian system)
+    when every real component of A (m x n) and B (n x p) moves by at most ``radius``.
+
+    ``||psi(D)||_2 <= ||R(D_st)||_2 + ||R(D_I)||_2`` and ``||R(Q)||_2 = ||Q||_2 <= ||Q||_F``
+    (R is a ``*``-homomorphism), so ``||psi(dA)||_2 <= 2 r sqrt(4mn)``; Kronecker products
+    with I and the orthogonal sign matrices keep the 2-norm; ``||[P Q]||_2^2 <=
+    ||P||_2^2 + ||Q||_2^2``.  Hence ``||[dU dV]||_2^2 <= 16 r^2 (mn + np)``.
+    """
+    from .sensitivity import sqrt_upper
+    from .tiers import to_fraction
+
+    r = to_fraction(radius)
+    squared = 16 * r * r * (m * n + n * p)
+    if hermitian:
+        squared *= 2
+    return sqrt_upper(squared)

@@ -446,5 +446,5 @@ class DQMatrix(_Hyper):
             return tier.ctx.sqrt(total)
         if tier.name == "ball":
             with tier.context():
-                return total.sqrt()
+                return total.nonnegative_part().sqrt()     # a sum of squares is >= 0
         raise ValueError("the exact tier has no square roots; compare norm_squared() instead")

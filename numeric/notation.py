@@ -36,11 +36,24 @@ __all__ = ["NotationError", "parse_quaternion", "parse_text", "parse_problem_jso
            "PROBLEM_SCHEMA", "format_dq_text"]
 
 PROBLEM_SCHEMA = "dqverify.problem/1"
-_TERM = re.compile(r"\s*([+-])?\s*((?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?(?:/\d+)?)?\s*\*?\s*([ijk])?\s*")
+# A coefficient is an integer ratio (3/7) or a decimal with an optional short exponent (0.83, 2e-3);
+# a ratio after a decimal point or an exponent is refused, and exponents have at most 4 digits so that
+# exact parsing stays fast.
+_TERM = re.compile(r"\s*([+-])?\s*(\d+/\d+(?![.\deE])|(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,4})?(?![\d/]))?"
+                   r"\s*\*?\s*([ijk])?\s*")
 
 
 class NotationError(ValueError):
     """Input that cannot be read; the message says where and what to do."""
+
+
+def _fraction(number: str, context: str) -> Fraction:
+    try:
+        return Fraction(number)
+    except ZeroDivisionError:
+        raise NotationError(f"zero denominator in {context.strip()!r}") from None
+    except ValueError:
+        raise NotationError(f"cannot read the number {number!r} in {context.strip()!r}") from None
 
 
 def parse_quaternion(text: str) -> tuple[Fraction, Fraction, Fraction, Fraction]:
@@ -58,7 +71,7 @@ def parse_quaternion(text: str) -> tuple[Fraction, Fraction, Fraction, Fraction]
         sign, number, unit = match.groups()
         if seen and sign is None:
             raise NotationError(f"missing + or - between terms in {text.strip()!r}")
-        value = Fraction(number) if number is not None else Fraction(1)
+        value = _fraction(number, text) if number is not None else Fraction(1)
         if sign == "-":
             value = -value
         parts["1ijk".index(unit or "1")] += value
@@ -128,6 +141,8 @@ def _exact_value(value: Any, where: str) -> Fraction:
         raise NotationError(f"{where}: {value!r} is not a number (use a JSON number or a string like \"-37/100\")")
     if isinstance(value, float) and not math.isfinite(value):
         raise NotationError(f"{where}: non-finite value {value!r}")
+    if isinstance(value, str) and re.search(r"[eE][+-]?\d{5,}", value):
+        raise NotationError(f"{where}: the exponent of {value!r} is too large (at most 4 digits)")
     try:
         result = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
     except (ValueError, ZeroDivisionError):
@@ -182,6 +197,8 @@ def read_problem(path: Path, tier: Tier = EXACT) -> tuple[str | None, dict[str, 
             document = json.loads(text)
         except json.JSONDecodeError as error:
             raise NotationError(f"{path}: malformed JSON at line {error.lineno}: {error.msg}") from None
+        except RecursionError:
+            raise NotationError(f"{path}: JSON nested too deeply") from None
         return parse_problem_json(document, tier)
     problem = None
     first = re.search(r"^\s*problem\s*[:=]\s*([A-Za-z0-9_-]+)", text, re.M)

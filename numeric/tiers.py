@@ -154,7 +154,12 @@ class Tier:
     def min_norm_solve(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
         """Minimal-norm least-squares solution ``matrix^+ rhs`` (rank-deficient systems too)."""
         with self.context():
-            return self.pinv(matrix, tol) @ rhs
+            return self.matmul(self.pinv(matrix, tol), rhs)
+
+    def matmul(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+        """Real matrix product; exact and ball tiers hand large products to python-flint."""
+        with self.context():
+            return left @ right
 
     def __repr__(self) -> str:
         return f"<tier {self.describe()}>"
@@ -303,6 +308,11 @@ class ExactTier(Tier):
             return 0
         return int(self.to_flint(matrix).rank())
 
+    def matmul(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+        if left.size * right.shape[-1] < 4096 or left.ndim != 2 or right.ndim != 2:
+            return left @ right
+        return self.from_flint(self.to_flint(left) * self.to_flint(right))
+
     def pivot_columns(self, matrix: np.ndarray) -> list[int]:
         """Pivot columns of the reduced row echelon form (exact)."""
         if matrix.size == 0:
@@ -383,6 +393,13 @@ class BallTier(Tier):
                 out[i, j] = matrix[i, j]
         return out
 
+    def matmul(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+        if left.size * right.shape[-1] < 4096 or left.ndim != 2 or right.ndim != 2:
+            with self.context():
+                return left @ right
+        with self.context():
+            return self.from_flint(self.to_flint(left) * self.to_flint(right))
+
     def is_exact_array(self, matrix: np.ndarray) -> bool:
         return all(v.rad() == 0 for v in matrix.flat)
 
@@ -413,6 +430,22 @@ class BallTier(Tier):
             gt = g.transpose()
             result = gt * (g * gt).solve(gram_f.solve(ft))
             return self.from_flint(result)
+
+    def widen(self, array: np.ndarray, radius: Any) -> np.ndarray:
+        """Each entry as a ball of the given extra radius (for input uncertainty)."""
+        r = to_fraction(radius)
+        out = np.empty(array.shape, dtype=object)
+        with self.context():
+            extra = flint.arb(flint.fmpq(r.numerator, r.denominator))
+            for index, value in np.ndenumerate(array):
+                ball = self.scalar(value)
+                out[index] = ball + extra * flint.arb(0, 1)
+        return out
+
+    @staticmethod
+    def contains(ball: flint.arb, value: Any) -> bool:
+        """Exact containment ``|mid - value| <= rad`` in rationals (independent of the working precision)."""
+        return abs(to_fraction(ball) - to_fraction(value)) <= to_fraction(ball.rad())
 
     def max_radius(self, array: np.ndarray) -> float:
         return max((float(v.rad()) for v in array.flat), default=0.0)

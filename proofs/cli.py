@@ -13,12 +13,13 @@ import tempfile
 from pathlib import Path
 from typing import Sequence
 
+from .errors import UsageError
 from .junit import junit_xml
 from .model import CheckContext, Verdict
 from .registry import PAPERS, UnknownClaim, default_registry
 from .runner import results_document, run_claims
 
-__all__ = ["main", "write_atomic"]
+__all__ = ["main", "write_atomic", "UsageError"]
 
 EXIT_OK, EXIT_DIFFERS, EXIT_USAGE = 0, 1, 2
 
@@ -39,10 +40,6 @@ examples:
   dqverify check --claim axyb:thm2.2 --claim axyb:lem2.9 --seed 7
   dqverify check --quick --junit junit.xml
 """
-
-
-class UsageError(Exception):
-    """Bad arguments or input: one line on stderr, exit code 2."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -91,6 +88,10 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("--junit", metavar="FILE", type=Path, help="write JUnit XML, one test case per claim")
     check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
     check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+
+    from .solve_cli import add_solve_parser
+
+    add_solve_parser(sub)
 
     lister = sub.add_parser("list", help="print claim ids, titles and expected verdicts")
     lister.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
@@ -197,6 +198,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         if args.command == "list":
             return _command_list(args)
+        if args.command == "solve":
+            from .solve_cli import run_solve
+
+            return run_solve(args)
         return _command_check(args)
     except UsageError as error:
         print(f"dqverify: error: {error}", file=sys.stderr)
@@ -212,4 +217,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run the package's own module, not this __main__ copy, so there is one UsageError class.
+    from proofs.cli import main as _main
+
+    sys.exit(_main())

@@ -3,6 +3,7 @@
 Quaternion and dual quaternion matrices are immutable values built from real
 ``sympy.ImmutableMatrix`` components; conventions come from :mod:`numeric.conventions`.
 """
+from symbolic.axyb import stacked_unknowns, theorem_35_matrices, theorem_36_matrices
 from symbolic.dualquaternion import DualQuaternionMatrix
 from symbolic.quaternion import QuaternionMatrix, hamilton_product, unit_quaternion
 from symbolic.structures import (
@@ -29,6 +30,9 @@ from symbolic.structures import (
 )
 
 __all__ = [
+    "theorem_35_matrices",
+    "theorem_36_matrices",
+    "stacked_unknowns",
     "QuaternionMatrix",
     "DualQuaternionMatrix",
     "hamilton_product",

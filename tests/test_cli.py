@@ -21,9 +21,10 @@ def run_cli(*args):
 
 
 def test_list_shows_ids_and_expected_verdicts():
-    out = run_cli("list", "--paper", "axyb")
+    out = run_cli("list")
     assert out.returncode == 0
-    assert "axyb:thm2.2" in out.stdout and "PROVED" in out.stdout and "NOT_CHECKED" in out.stdout
+    assert "axyb:thm2.2" in out.stdout and "PROVED" in out.stdout and "REFUTED" in out.stdout
+    assert "dqsys:thm3.2" in out.stdout and "NOT_CHECKED" in out.stdout
 
 
 def test_help_teaches():
@@ -110,6 +111,12 @@ def test_the_whole_axyb_paper_quick_is_as_expected(tmp_path):
     results = tmp_path / "axyb.json"
     assert cli.main(["check", "--paper", "axyb", "--quick", "--no-progress", "--json", str(results)]) == 0
     document = json.loads(results.read_text())
-    decided = [c for c in document["claims"] if c["verdict"] != "NOT_CHECKED"]
-    assert len(decided) >= 12
-    assert {c["verdict"] for c in decided} <= {"PROVED", "CONFIRMED"}
+    records = document["claims"]
+    assert all(c["verdict"] != "NOT_CHECKED" for c in records), "every axyb statement is decided"
+    assert {c["verdict"] for c in records} <= {"PROVED", "CONFIRMED", "REFUTED"}
+    for record in records:
+        if record["verdict"] == "REFUTED" and not record["parts"]:
+            assert record["counterexample"], f"{record['id']} is REFUTED without a stored counterexample"
+        if record["form"] == "corrected":
+            printed = record["id"].split("/")[0]
+            assert printed in {c["id"] for c in records}, "a corrected claim stands beside its printed claim"

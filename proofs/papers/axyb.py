@@ -3,7 +3,8 @@ AX - YB = C", Filomat (2025) (``../shared/papers/000_012be04306e63811.txt``).
 
 Section 2 is decided here: symbolically with generic symbols over size grids (each check
 states its grid), corroborated exactly on seeded random integer instances with the
-independent numeric implementation.  Sections 3-4 are registered and land with issue #3.
+independent numeric implementation.  Sections 1, 3 and 4 are in :mod:`.axyb_solutions`, the
+examples in :mod:`.axyb_examples`.
 """
 from __future__ import annotations
 
@@ -16,7 +17,6 @@ from symbolic import hamilton_product
 
 from ..checks import SymbolicCase, Tally, fraction_rows, sampled_check, size_grid, symbolic_identity_check
 from ..model import Check, Claim, Verdict
-from ._pending import pending_claim
 
 NUMBERED_STATEMENTS = (
     "prob1.1", "prob1.2", "def2.1", "thm2.2", "thm2.3", "def2.4", "lem2.5", "def2.6", "lem2.7",
@@ -516,31 +516,11 @@ def _lem29() -> Claim:
 
 # --- the registry of this paper --------------------------------------------------------------
 
-_PENDING = {
-    "prob1.1": ("Problem 1.1: the minimal F^R-norm solution of AX - YB = C",
-                r"Find $(X_D, Y_D)\in S_D$ of least $\|(X;Y)\|_{F^R}$."),
-    "prob1.2": ("Problem 1.2: the minimal F^R-norm Hermitian solution", r"The same over Hermitian $X, Y$."),
-    "def3.1": ("Definition 3.1: H-representation", r"$V_r(X) = H\widetilde X$ for a subspace with basis $e_1..e_p$."),
-    "lem3.2": ("Lemma 3.2: H-representation of symmetric and antisymmetric matrices",
-               r"$V_r(X_1)=H_1\widetilde{X_1}$, $V_r(X_2)=H_2\widetilde{X_2}$."),
-    "def3.3": ("Definition 3.3: GH-representation", r"$V_r(\psi^c\text{-stack}) = H_D\widehat X$."),
-    "thm3.4": ("Theorem 3.4: GH-representation of a dual quaternion Hermitian matrix",
-               r"$\psi^c(V_r(X)) = \mathcal{H}_D\widehat X$."),
-    "thm3.5": ("Theorem 3.5: solvability and solutions of AX - YB = C",
-               r"$U=\psi(A\otimes I_p)$, $V=-N_1\psi(I_m\otimes B^H)N_2$, (5)-(7)."),
-    "thm3.6": ("Theorem 3.6: Hermitian solutions", r"$V=-N_3\psi(I_n\otimes B^H)N_3$, (9)-(11)."),
-    "alg4.1": ("Algorithm 4.1: minimal F^R-norm solution", r"Steps (1)-(4)."),
-    "ex4.2": ("Example 4.2: a 2 x 2 instance with printed X, Y", r"Printed $A, B, C, X, Y$."),
-    "alg4.3": ("Algorithm 4.3: minimal F^R-norm Hermitian solution", r"Steps (1)-(4)."),
-    "ex4.4": ("Example 4.4: a Hermitian instance", r"Printed $A, B, C, X, Y$."),
-}
-
-
 def claims() -> list[Claim]:
-    decided = [_def21(), _thm22(), _thm23(), _def24(), _lem25(), *_lem25_parts(), _def26(), _lem27(), _lem28(),
-               _lem29()]
-    pending = [pending_claim(f"axyb:{label}", title, statement, 3) for label, (title, statement) in _PENDING.items()]
+    from . import axyb_examples, axyb_solutions
+
+    everything = [_def21(), _thm22(), _thm23(), _def24(), _lem25(), *_lem25_parts(), _def26(), _lem27(), _lem28(),
+                  _lem29(), *axyb_solutions.claims(), *axyb_examples.claims()]
     order = {label: index for index, label in enumerate(NUMBERED_STATEMENTS)}
-    everything = decided + pending
-    everything.sort(key=lambda c: (order[c.label], c.variant))
+    everything.sort(key=lambda c: order[c.label])           # stable: parts keep their order
     return everything

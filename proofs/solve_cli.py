@@ -1,0 +1,358 @@
+"""``dqverify solve``: minimal F^R-norm solutions of AX - YB = C (paper axyb, Algorithms 4.1, 4.3).
+
+Two entry points, wired into :mod:`proofs.cli`:
+
+* :func:`add_solve_parser` adds the ``solve`` subcommand to an argparse subparsers object;
+* :func:`run_solve` runs it and returns the exit code (0), or raises
+  :class:`proofs.cli.UsageError` with a one-line message for every bad input (exit code 2).
+
+Output (versioned, ``"schema": "dqverify.solution/1"``)::
+
+    {"schema", "problem", "form", "tier", "input", "sizes": {"m", "n", "p"},
+     "consistent", "consistency_basis", "certificate", "X", "Y",
+     "residual_FR", "residual_kind", "agreement"}
+
+A matrix is a list of rows; an entry is a list of 8 strings in the component order of
+:mod:`numeric.conventions`: exact rationals (``"-37/100"``) in the exact tier, decimals with
+``--dps`` significant digits of the tier's value otherwise.  The ball tier reports midpoints
+and, in ``X_radius`` / ``Y_radius`` / ``residual_FR_radius``, the largest radius.
+
+Every certificate of a non-exact tier (ball always, float64/mp with ``--certify``) is computed
+from the *input as given* (exact rationals), by the exact solver, so it certifies the problem
+the user wrote and not its rounding to binary.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_solve_parser", "run_solve", "SOLUTION_SCHEMA", "UNKNOWN_LIMITS"]
+
+SOLUTION_SCHEMA = "dqverify.solution/1"
+PROBLEMS = ("axyb", "axyb-hermitian")
+TIERS = ("exact", "ball", "mp", "float64")
+#: Refuse up front when the number of real unknowns 8n(p + m) exceeds the tier's limit.
+UNKNOWN_LIMITS = {"exact": 2000, "ball": 2000, "mp": 1200, "float64": 20000}
+#: float64 answers that keep fewer digits than this (against exact) carry a warning.
+WARN_DIGITS = 6
+#: Exponents this long make exact parsing of one number take seconds to forever (10**10**7).
+_HUGE_EXPONENT = re.compile(r"\d[eE][+-]?0*\d{7,}")
+
+_EPILOG = """\
+problems:
+  axyb            AX - YB = C, Algorithm 4.1: test (5) and the minimal F^R-norm solution (7)
+                  (the least-squares minimal-norm solution when the system is inconsistent)
+  axyb-hermitian  Hermitian X, Y with AX - YB = C, Algorithm 4.3 (square A, B, C of one size)
+
+forms:
+  corrected  V = -N psi(I (x) B^H) N with the conjugation signs (Theorem 3.5 corrected);
+             Hermitian: the minimal F^R-norm Hermitian solution
+  printed    the paper's printed N1, N2; Hermitian: formula (11), minimal Euclidean norm of (X^, Y^)
+
+tiers: exact (rationals; certificate always), ball (arb, ceil(3.33 dps) + 10 bits; certificate
+always), mp (mpmath at --dps digits), float64.  Non-exact tiers are compared with an exact solve
+when the problem has at most 2000 real unknowns (the "agreement" field).
+
+input: a problem JSON (schema dqverify.problem/1) or text in the papers' notation, e.g.
+  problem: axyb
+  A = [ 0.83 - 0.37i + 0.16j - 0.39k, -0.64 - 0.64i + 0j - 0.43k ; ... ] + [ ... ] eps
+  B = [ ... ] + [ ... ] eps
+  C = [ ... ] + [ ... ] eps
+
+exit codes: 0 solved, 2 usage or input error (one line on stderr)
+
+examples:
+  dqverify solve axyb --input examples/axyb-ex4.2.txt
+  dqverify solve axyb --input examples/axyb-ex4.2.txt --tier mp --dps 30 --output sol.json
+  dqverify solve axyb-hermitian --input examples/axyb-ex4.4.txt --text
+  dqverify solve axyb --input problem.json --tier float64 --certify --form printed
+"""
+
+
+def add_solve_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``solve`` subcommand to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
+    solve = subparsers.add_parser(
+        "solve",
+        help="solve AX - YB = C (general or Hermitian) in a chosen tier and write the solution JSON",
+        description="Minimal F^R-norm solution of AX - YB = C over dual quaternions "
+                    "(paper axyb, Algorithms 4.1 and 4.3), with an exact consistency certificate "
+                    "and agreement against an exact solve.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_EPILOG,
+    )
+    solve.add_argument("problem", choices=PROBLEMS,
+                       help="axyb (general, Algorithm 4.1) or axyb-hermitian (Algorithm 4.3)")
+    solve.add_argument("--input", metavar="FILE", type=Path, required=True,
+                       help="problem JSON (schema dqverify.problem/1) or papers' notation; "
+                            "must define matrices A, B and C")
+    solve.add_argument("--tier", choices=TIERS, default="exact", help="tier of exactness (default exact)")
+    solve.add_argument("--dps", type=int, default=50, metavar="N",
+                       help="decimal digits: mp precision, ball precision ceil(3.33 N) + 10 bits, and the "
+                            "significant digits of decimal output (default 50)")
+    solve.add_argument("--form", choices=("corrected", "printed"), default="corrected",
+                       help="corrected formulas (default) or the paper's printed ones")
+    solve.add_argument("--output", metavar="FILE", type=Path,
+                       help="write the solution JSON here (atomically) instead of stdout")
+    solve.add_argument("--text", action="store_true",
+                       help="also print X and Y in the papers' notation on stdout")
+    solve.add_argument("--certify", action="store_true",
+                       help="float64/mp: also compute the exact rank certificate (exact and ball always do)")
+    return solve
+
+
+# --- input ---------------------------------------------------------------------------------------
+
+def _usage_error() -> type:
+    """The command line's ``UsageError`` (one class, in :mod:`proofs.errors`)."""
+    from .errors import UsageError
+
+    return UsageError
+
+
+def _one_line(message: str) -> str:
+    return " ".join(str(message).split())
+
+
+def _read_input(path: Path, problem: str):
+    """Read A, B, C exactly; check names, problem and sizes.  Returns (A, B, C)."""
+    from numeric.notation import NotationError, read_problem
+    from numeric.tiers import EXACT
+
+    UsageError = _usage_error()
+    try:
+        head = Path(path).read_bytes()
+    except OSError as error:
+        raise UsageError(f"cannot read {path}: {error.strerror or error}") from None
+    if _HUGE_EXPONENT.search(head.decode("utf-8", errors="replace")):
+        raise UsageError(f"{path}: a number has an exponent of 7 or more digits; write it out or scale the problem")
+    try:
+        declared, matrices = read_problem(path, EXACT)
+    # NotationError is the documented failure; the others are parser gaps (e.g. "1/0", "1e-5/3",
+    # deeply nested JSON) that must still end as one line, not a traceback.
+    except (NotationError, ValueError, ZeroDivisionError, RecursionError) as error:
+        if isinstance(error, NotationError):
+            reason = _one_line(error)
+        elif isinstance(error, ZeroDivisionError):
+            reason = "a number has a zero denominator"
+        elif isinstance(error, RecursionError):
+            reason = "the JSON is nested too deeply"
+        else:
+            reason = f"cannot read a number: {_one_line(error)}"
+        raise UsageError(f"{path}: {reason}" if str(path) not in reason else reason) from None
+    missing = [name for name in "ABC" if name not in matrices]
+    if missing:
+        found = ", ".join(sorted(matrices)) or "none"
+        raise UsageError(f"{path}: missing matrix {' and '.join(missing)} (AX - YB = C needs A, B and C); "
+                         f"found {found}")
+    if declared is not None and declared != problem:
+        raise UsageError(f"{path} declares problem {declared!r} but the command asks for {problem!r}; "
+                         f"run `dqverify solve {declared} ...` or fix the file")
+    A, B, C = matrices["A"], matrices["B"], matrices["C"]
+    (m, n), (n2, p), (mc, pc) = A.shape, B.shape, C.shape
+    described = f"A is {m}x{n}, B is {n2}x{p}, C is {mc}x{pc}"
+    if n != n2 or (mc, pc) != (m, p):
+        raise UsageError(f"{path}: sizes do not conform: {described}; AX - YB = C needs A m x n, B n x p, C m x p")
+    if problem == "axyb-hermitian" and not (m == n == p):
+        raise UsageError(f"{path}: the Hermitian problem needs square A, B, C of one size; {described}")
+    return A, B, C
+
+
+def _tier(name: str, dps: int):
+    from numeric.tiers import tier_by_name
+
+    UsageError = _usage_error()
+    if dps < 1:
+        raise UsageError(f"--dps must be a positive number of digits; got {dps}")
+    if name == "mp" and dps < 5:
+        raise UsageError(f"--dps {dps} is too small for the mp tier (at least 5)")
+    prec = math.ceil(dps * 3.33) + 10
+    if name == "ball" and prec < 30:
+        raise UsageError(f"--dps {dps} is too small for the ball tier (at least 6, i.e. 30 bits)")
+    return tier_by_name(name, dps=dps, prec=prec)
+
+
+# --- numbers ---------------------------------------------------------------------------------------
+
+class _Decimals:
+    """Exact value of a tier's number, rounded to ``digits`` significant decimal digits."""
+
+    def __init__(self, digits: int):
+        import mpmath
+
+        self.digits = digits
+        self.ctx = mpmath.MPContext()
+        self.ctx.dps = digits + 10
+
+    def __call__(self, value: Fraction) -> str:
+        if value == 0:
+            return "0"
+        return self.ctx.nstr(self.ctx.mpf(value.numerator) / value.denominator, self.digits,
+                             min_fixed=-4, max_fixed=self.digits + 1)
+
+
+def _number(value: Any, exact: bool, decimals: _Decimals) -> str:
+    from numeric.tiers import to_fraction
+
+    fraction = to_fraction(value)
+    return str(fraction) if exact else decimals(fraction)
+
+
+def _matrix_json(X, exact: bool, decimals: _Decimals) -> list:
+    m, n = X.shape
+    return [[[_number(X.data[c, i, j], exact, decimals) for c in range(8)] for j in range(n)] for i in range(m)]
+
+
+def _ball_residual(A, B, C, X, Y):
+    """An enclosure of ``||AX - YB - C||_{F^R}`` that stays finite when the residual ball contains 0."""
+    tier = A.tier
+    R = A @ X - Y @ B - C
+    with tier.context():
+        total = R.norm_squared().nonnegative_part()
+        return total.sqrt()
+
+
+# --- solving -------------------------------------------------------------------------------------
+
+def _solve(problem: str, A, B, C, form: str):
+    from numeric.axyb import solve_axyb, solve_axyb_hermitian
+
+    UsageError = _usage_error()
+    solver = solve_axyb if problem == "axyb" else solve_axyb_hermitian
+    try:
+        return solver(A, B, C, form=form)
+    except ValueError as error:
+        raise UsageError(_one_line(error)) from None
+    except ZeroDivisionError:
+        if A.tier.name == "ball":
+            raise UsageError(f"the ball tier could not certify an inverse at {A.tier.describe()}; "
+                             f"raise --dps or use --tier exact") from None
+        raise
+
+
+def _agreement(solution, reference, tier) -> dict:
+    from numeric.agreement import agreement_digits
+
+    digits_x = agreement_digits(solution.X, reference.X)
+    digits_y = agreement_digits(solution.Y, reference.Y)
+    out = {"reference": "exact", "digits_X": round(digits_x, 2), "digits_Y": round(digits_y, 2)}
+    low = min(digits_x, digits_y)
+    if tier.name == "float64" and low < WARN_DIGITS:
+        out["warning"] = (f"float64 keeps only {low:.1f} digits against the exact solution "
+                          f"(fewer than {WARN_DIGITS}); use --tier exact, ball or mp")
+    elif tier.name != "float64" and low < WARN_DIGITS:
+        out["warning"] = (f"{tier.describe()} keeps only {low:.1f} digits against the exact solution "
+                          f"(fewer than {WARN_DIGITS}); raise --dps or use --tier exact")
+    return out
+
+
+def run_solve(args: argparse.Namespace) -> int:
+    """Run ``dqverify solve`` with parsed ``args``; 0 on success, :class:`UsageError` on bad input."""
+    from numeric.notation import format_dq_text
+    from numeric.tiers import EXACT, to_fraction
+
+    from . import cli
+    from .cli import write_atomic
+
+    UsageError = _usage_error()
+    tier = _tier(args.tier, args.dps)
+    if args.output is not None:
+        directory = args.output.parent if str(args.output.parent) else Path(".")
+        if not directory.is_dir():
+            raise UsageError(f"cannot write {args.output}: directory {directory} does not exist")
+        if args.output.is_dir():
+            raise UsageError(f"cannot write {args.output}: it is a directory")
+    A, B, C = _read_input(args.input, args.problem)
+    (m, n), (_, p) = A.shape, B.shape
+    unknowns = 8 * n * (p + m)
+    limit = UNKNOWN_LIMITS[tier.name]
+    if unknowns > limit:
+        raise UsageError(f"problem too large for the {tier.name} tier: A is {m}x{n}, B is {n}x{p}, so "
+                         f"8n(p+m) = {unknowns} real unknowns; the limit is {limit}")
+    exact_possible = unknowns <= UNKNOWN_LIMITS["exact"]
+    if args.certify and not exact_possible:
+        raise UsageError(f"--certify needs exact ranks, limited to {UNKNOWN_LIMITS['exact']} real unknowns; "
+                         f"this problem has {unknowns}")
+
+    if tier.is_exact:
+        solution = _solve(args.problem, A, B, C, args.form)
+        reference = solution
+    else:
+        solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form)
+        reference = _solve(args.problem, A, B, C, args.form) if exact_possible else None
+
+    consistent, basis, certificate = solution.consistent, solution.consistency_basis, solution.certificate
+    if not tier.is_exact and (tier.name == "ball" or args.certify):
+        certificate = dict(reference.certificate)
+        consistent = certificate["consistent"]
+        basis = "exact ranks over Q of the input as given (exact reference solve)"
+        if solution.consistent != consistent:
+            basis += f"; the {tier.describe()} test says {'consistent' if solution.consistent else 'inconsistent'}"
+
+    decimals = _Decimals(args.dps)
+    document: dict[str, Any] = {
+        "schema": SOLUTION_SCHEMA,
+        "problem": args.problem,
+        "form": args.form,
+        "tier": tier.describe(),
+        "input": str(args.input),
+        "sizes": {"m": m, "n": n, "p": p},
+        "consistent": bool(consistent),
+        "consistency_basis": basis,
+        "certificate": certificate,
+        "X": _matrix_json(solution.X, tier.is_exact, decimals),
+        "Y": _matrix_json(solution.Y, tier.is_exact, decimals),
+    }
+    if tier.name == "ball":
+        residual = _ball_residual(A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), solution.X, solution.Y)
+        document["X_radius"] = tier.max_radius(solution.X.data)
+        document["Y_radius"] = tier.max_radius(solution.Y.data)
+    else:
+        residual = solution.residual
+    document["residual_FR"] = _number(residual, tier.is_exact, decimals)
+    if tier.name == "ball":
+        document["residual_FR_radius"] = float(residual.rad())
+    document["residual_kind"] = "squared (exact tier)" if tier.is_exact else "norm"
+    if tier.is_exact:
+        document["agreement"] = {"reference": None, "note": "the exact tier is the reference"}
+    elif reference is None:
+        document["agreement"] = {"reference": None,
+                                 "note": f"no exact reference: {unknowns} real unknowns > "
+                                         f"{UNKNOWN_LIMITS['exact']}"}
+    else:
+        document["agreement"] = _agreement(solution, reference, tier)
+
+    text = json.dumps(document, indent=1) + "\n"
+    if args.output is not None:
+        try:
+            write_atomic(args.output, text)
+        except cli.UsageError as error:
+            raise UsageError(str(error)) from None
+        except OSError as error:
+            raise UsageError(f"cannot write {args.output}: {error.strerror or error}") from None
+    else:
+        sys.stdout.write(text)
+    if args.text:
+        digits = None if tier.is_exact else args.dps
+        sys.stdout.write(f"X = {format_dq_text(solution.X, digits)}\nY = {format_dq_text(solution.Y, digits)}\n")
+
+    value = to_fraction(residual)
+    if tier.is_exact:
+        shown = "||AX - YB - C||^2 = " + ("0" if value == 0 else f"{float(value):.3g} (exact rational in the JSON)")
+    elif tier.name == "ball":
+        shown = f"||AX - YB - C|| <= {float(residual.upper()):.3g}"
+    else:
+        shown = f"||AX - YB - C|| = {float(value):.3g}"
+    state = "consistent" if consistent else "inconsistent (least-squares solution)"
+    agreement = document["agreement"]
+    agree = (f"; agrees with exact to {min(agreement['digits_X'], agreement['digits_Y']):.1f} digits"
+             if agreement.get("reference") == "exact" else "")
+    where = f"; written to {args.output}" if args.output is not None else ""
+    print(f"dqverify solve {args.problem} ({args.form}, {tier.describe()}): {state} [{basis}]; {shown}{agree}{where}",
+          file=sys.stderr)
+    return 0
