@@ -172,8 +172,9 @@ def sampled_check(
             if counter is not None:
                 counter = dict(counter)
                 counter.update({"seed": [base, index]})
+                what = counter.get("part", "the statement fails")
                 return CheckResult("refuted", scope, method, {"counts": dict(tally.counts)}, counter, index + 1,
-                                   f"instance {index} fails")
+                                   f"{what} (seeded instance {index})")
         missing = [k for k in required_kinds if tally.counts.get(k, 0) == 0]
         evidence = {"counts": dict(tally.counts), "base_seed": base}
         if missing:
