@@ -117,6 +117,17 @@ class _Hyper:
         return cls(data, tier)
 
     @classmethod
+    def block(cls, rows: Sequence[Sequence["_Hyper"]]):
+        """Block matrix from rows of blocks (every block in one tier; widths and heights must agree)."""
+        tier = rows[0][0].tier
+        data = np.concatenate([np.concatenate([b.data for b in row], axis=2) for row in rows], axis=1)
+        return cls(data, tier)
+
+    def is_zero(self) -> bool:
+        """Exactly zero (exact tier), or zero within the tier's values as stored."""
+        return bool((self._data == 0).all())
+
+    @classmethod
     def random_integer(cls, m: int, n: int, rng: np.random.Generator, tier: Tier = EXACT, bound: int = 3):
         """Entries drawn uniformly from ``-bound..bound`` with the caller's generator."""
         return cls(tier.asarray(rng.integers(-bound, bound + 1, size=(cls.NCOMP, m, n)).astype(object)), tier)
