@@ -91,3 +91,11 @@ def test_checks_have_known_methods_and_names():
     for claim in registry.claims:
         names = [c.name for c in claim.checks]
         assert len(names) == len(set(names)), claim.id
+
+
+@pytest.mark.skipif(not PAPERS_DIR.is_dir(), reason=f"paper texts not found at {PAPERS_DIR}")
+def test_sdqo_citation_index_matches_the_paper_text():
+    from proofs.papers import sdqo
+
+    text = (PAPERS_DIR / PAPER_FILES["sdqo"]).read_text(encoding="utf-8")
+    assert sdqo.citations_in_text(text) == set(sdqo.CITATIONS)
