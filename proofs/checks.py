@@ -84,7 +84,7 @@ def _integer_instance(case: SymbolicCase, label: str, lhs: Any, rhs: Any, rng: n
                 "inputs": {name: entries_of(value.subs(values)) for name, value in case.inputs.items()},
                 "lhs": entries_of(_as_matrix(lhs).subs(values)),
                 "rhs": entries_of(_as_matrix(rhs).subs(values)),
-                "note": "inputs are exact integers; components in order [st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k]",
+                "note": "inputs are exact integers; entries list components in convention order ([1, i, j, k] for quaternions, [st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k] for dual quaternions)",
             }
     return None
 

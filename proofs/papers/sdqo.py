@@ -72,4 +72,4 @@ def claims() -> list[Claim]:
                          "is standard) follows from Theorem 2.1 and is checked on its own.",
                  checks=(Check("citations resolve", "exact", _xref),))
     pending = [pending_claim(f"sdqo:{label}", title, statement, 5) for label, (title, statement) in _PENDING.items()]
-    return [*sdqo_symbolic.claims(), *pending, *sdqo_optimization.claims(), xref]
+    return [*sdqo_symbolic.claims(), *pending, *sdqo_symbolic.power_claims(), *sdqo_optimization.claims(), xref]

@@ -95,3 +95,93 @@ def claims() -> list[Claim]:
               statement=r"For a unit quaternion $q$ and imaginary $r^o$, $r^n=q^*r^oq$ is imaginary with $|r^n|=|r^o|$.",
               expected=Verdict.PROVED, checks=(_sym("imaginary and norm-preserving", _build_eq8),)),
     ]
+
+
+def _dq_power(x, xd, m):
+    """(x + eps x_d)^m by repeated dual quaternion products (Hamilton products written out)."""
+    st, du = x, xd
+    for _ in range(m - 1):
+        st, du = hamilton_product(st, x), tuple(a + b for a, b in zip(hamilton_product(st, xd), hamilton_product(du, x)))
+    return st, du
+
+
+def _power_of(x, m):
+    out = x
+    for _ in range(m - 1):
+        out = hamilton_product(out, x)
+    return out
+
+
+def _build_power_standard(sizes):
+    (m,) = sizes
+    x, xd = _q("x"), _q("d")
+    st, _ = _dq_power(x, xd, m)
+    return SymbolicCase({}, [(f"standard part of (x + eps x_d)^{m} is x^{m}", sympy.Matrix(st),
+                              sympy.Matrix(_power_of(x, m)))])
+
+
+def _build_power_formula(sizes):
+    (m,) = sizes
+    x, xd = _q("x"), _q("d")
+    _, du = _dq_power(x, xd, m)
+    printed = tuple(m * c for c in hamilton_product(_power_of(x, m - 1) if m > 1 else (1, 0, 0, 0), xd))
+    return SymbolicCase({"x": _MatrixLike(x), "x_d": _MatrixLike(xd)},
+                        [(f"dual part of (x + eps x_d)^{m} is m x^{m - 1} x_d (printed)", sympy.Matrix(du),
+                          sympy.Matrix(printed))])
+
+
+def _build_power_corrected(sizes):
+    (m,) = sizes
+    x, xd = _q("x"), _q("d")
+    _, du = _dq_power(x, xd, m)
+    corrected = [sympy.S.Zero] * 4
+    for j in range(m):
+        left = _power_of(x, j) if j else (1, 0, 0, 0)
+        right = _power_of(x, m - 1 - j) if m - 1 - j else (1, 0, 0, 0)
+        term = hamilton_product(hamilton_product(left, xd), right)
+        corrected = [a + b for a, b in zip(corrected, term)]
+    # dual numbers commute: there the printed form holds
+    a, b = sympy.symbols("a b", real=True)
+    _, du_real = _dq_power((a, 0, 0, 0), (b, 0, 0, 0), m)
+    return SymbolicCase({}, [
+        (f"dual part of (x + eps x_d)^{m} = sum_j x^j x_d x^({m}-1-j)", sympy.Matrix(du), sympy.Matrix(corrected)),
+        (f"for dual numbers: m a^(m-1) b", sympy.Matrix([du_real[0]]), sympy.Matrix([m * a ** (m - 1) * b])),
+    ])
+
+
+class _MatrixLike:
+    """Lets a counterexample search substitute into a plain quaternion tuple."""
+
+    def __init__(self, parts):
+        self.components = tuple(sympy.ImmutableMatrix([[p]]) for p in parts)
+        self.free_symbols = set().union(*(sympy.sympify(p).free_symbols for p in parts))
+
+    def subs(self, values):
+        return _MatrixLike(tuple(sympy.sympify(p.subs(values)) if hasattr(p, "subs") else p
+                                 for p in (c[0, 0] for c in self.components)))
+
+
+def power_claims() -> list[Claim]:
+    grid, quick = [(1,), (2,), (3,), (4,)], [(1,), (2,), (3,)]
+    return [
+        Claim(id="sdqo:sec3/power", title="Section 3: the power function is a standard function",
+              statement=r"$\hat f(\hat x)=\hat x^m$: its standard part is $x^m$, independent of $x_d$.",
+              expected=Verdict.PROVED,
+              checks=(Check("standard part of x^^m", "symbolic",
+                            symbolic_identity_check(_build_power_standard, grid, quick, "m", "sdqo:sec3/power")),)),
+        Claim(id="sdqo:sec3/power-formula", title="Section 3: the printed expansion (x^)^m = x^m + m eps x^(m-1) x_d",
+              statement=r"$(\hat x)^m=x^m+m\epsilon x^{m-1}x_d$ for $\hat x=x+\epsilon x_d$.",
+              expected=Verdict.REFUTED,
+              reading="Read for a dual quaternion x^ (the section is about dual quaternion functions). Quaternions do "
+                      "not commute, so the dual part is sum_j x^j x_d x^(m-1-j); the printed form is right for dual "
+                      "numbers only.",
+              checks=(Check("printed dual part", "symbolic",
+                            symbolic_identity_check(_build_power_formula, grid, quick, "m",
+                                                    "sdqo:sec3/power-formula")),)),
+        Claim(id="sdqo:sec3/power-formula/corrected", title="Section 3: the expansion of (x^)^m, corrected",
+              statement=r"$(\hat x)^m=x^m+\epsilon\sum_{j=0}^{m-1}x^jx_dx^{m-1-j}$; for dual numbers this is "
+                        r"$x^m+m\epsilon x^{m-1}x_d$.", form="corrected", expected=Verdict.PROVED,
+              checks=(Check("corrected dual part", "symbolic",
+                            symbolic_identity_check(_build_power_corrected, grid, quick, "m",
+                                                    "sdqo:sec3/power-formula/corrected")),)),
+    ]
