@@ -2,8 +2,8 @@
 calibration" (2022) (``../shared/papers/002_b9cadaf629cca398.txt``).
 
 The claims live in topic modules: :mod:`.sdqo_symbolic` (identities among formulas (4)-(8)),
-:mod:`.sdqo_optimization` (Proposition 3.1, Theorem 4.1 on finite models), and, where checks
-have not landed yet, registered statements with verdict NOT_CHECKED.  The paper cites a
+:mod:`.sdqo_functions` (formulas (1)-(11), Theorems 2.1-3.6 in the mp tier), and
+:mod:`.sdqo_optimization` (Proposition 3.1, Theorem 4.1 on finite models).  The paper cites a
 "Theorem 2.3" that it does not contain; :func:`_xref` records that as a finding.
 """
 from __future__ import annotations
@@ -11,7 +11,6 @@ from __future__ import annotations
 import re
 
 from ..model import Check, CheckContext, CheckResult, Claim, Verdict
-from ._pending import pending_claim
 
 NUMBERED_STATEMENTS = (
     "thm2.1", "thm2.2", "prop3.1", "thm3.2", "cor3.3", "cor3.4", "thm3.5", "thm3.6", "thm4.1",
@@ -20,15 +19,6 @@ NUMBERED_STATEMENTS = (
 _PAPER = "002_b9cadaf629cca398.txt"
 _KIND = {"Theorem": "thm", "Corollary": "cor", "Proposition": "prop", "Lemma": "lem", "Definition": "def"}
 
-_PENDING = {
-    "thm2.1": ("Theorem 2.1", r"Eigendecomposition $\hat\Sigma = \hat U^{*}\hat A\hat U$ of a dual quaternion Hermitian matrix"),
-    "thm2.2": ("Theorem 2.2", r"A Hermitian $\hat A$ has exactly $n$ dual number eigenvalues; PSD/PD iff they are nonnegative/positive and appreciable"),
-    "thm3.2": ("Theorem 3.2", r"Sum, product, minimum and maximum of standard dual quaternion functions are standard"),
-    "cor3.3": ("Corollary 3.3", r"The same for $m$ functions"),
-    "cor3.4": ("Corollary 3.4", r"$(\hat f)^m$ is standard"),
-    "thm3.5": ("Theorem 3.5", r"Logarithm and exponential of a standard unit dual quaternion function are standard"),
-    "thm3.6": ("Theorem 3.6", r"Composition of standard unit dual quaternion functions is standard"),
-}
 
 
 #: Every in-paper citation of a numbered statement (label -> the sentence citing it), read off
@@ -63,7 +53,7 @@ def _xref(context: CheckContext) -> CheckResult:
 
 
 def claims() -> list[Claim]:
-    from . import sdqo_optimization, sdqo_symbolic
+    from . import sdqo_functions, sdqo_optimization, sdqo_symbolic
 
     xref = Claim(id="sdqo:sec3/cross-references", title="Section 3: cross-references point at existing statements",
                  statement=r"The k-th eigenvalue is a standard function ``by Theorem 2.3''.",
@@ -71,5 +61,5 @@ def claims() -> list[Claim]:
                  reading="The paper has Theorems 2.1 and 2.2 only; the mathematical claim itself (the k-th eigenvalue "
                          "is standard) follows from Theorem 2.1 and is checked on its own.",
                  checks=(Check("citations resolve", "exact", _xref),))
-    pending = [pending_claim(f"sdqo:{label}", title, statement, 5) for label, (title, statement) in _PENDING.items()]
-    return [*sdqo_symbolic.claims(), *pending, *sdqo_symbolic.power_claims(), *sdqo_optimization.claims(), xref]
+    return [*sdqo_symbolic.claims(), *sdqo_functions.claims(), *sdqo_symbolic.power_claims(),
+            *sdqo_optimization.claims(), xref]
