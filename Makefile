@@ -5,25 +5,38 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 OUT    := reports/build
 
-.PHONY: report test check venv clean
+.PHONY: report test check venv clean bench-handeye system-deps
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,handeye,report]'
 	rm -f $(VENV)/.installed-*
 	touch $@
 
 venv: $(STAMP)
 
-## make report: check every claim and write the results into reports/build/
-report: $(STAMP)
-	mkdir -p $(OUT)
-	$(BIN)/dqverify check --json $(OUT)/results.json --junit $(OUT)/junit.xml
+## Debian packages the reports and their tests need: pdflatex (texlive) and headless Chromium.
+system-deps:
+	@command -v pdflatex >/dev/null && test -x /usr/bin/chromium || { \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+	    apt-get install -y -qq --no-install-recommends chromium texlive-latex-base; \
+	  else echo "need: sudo apt-get install --no-install-recommends chromium texlive-latex-base"; exit 1; fi; }
 
-## make test: the test suite (unit tests, doctests, registry lint, CLI)
-test: $(STAMP)
+## make report: check every claim, then write results, JUnit, HTML, LaTeX and PDF into reports/build/
+## (the reports are written even when a verdict differs; make still exits 1 then)
+report: $(STAMP) system-deps
+	mkdir -p $(OUT)
+	$(BIN)/dqverify check --json $(OUT)/results.json --junit $(OUT)/junit.xml; status=$$?; \
+	$(BIN)/dqverify report --results $(OUT)/results.json --out $(OUT) || exit $$?; exit $$status
+
+## make test: the test suite (unit tests, doctests, registry lint, CLI, reports in Chromium and pdflatex)
+test: $(STAMP) system-deps
 	$(BIN)/python -m pytest -p no:cacheprovider
+
+## make bench-handeye: compare the hand-eye solvers with OpenCV (bench/handeye-results.json, bench/handeye.png)
+bench-handeye: $(STAMP)
+	$(BIN)/python bench/handeye.py
 
 clean:
 	rm -rf $(VENV) $(OUT)

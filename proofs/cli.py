@@ -89,9 +89,14 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
     check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
 
+    from .handeye_cli import add_handeye_parser
     from .solve_cli import add_solve_parser
 
+    from .report_cli import add_report_parser
+
     add_solve_parser(sub)
+    add_handeye_parser(sub)
+    add_report_parser(sub)
 
     lister = sub.add_parser("list", help="print claim ids, titles and expected verdicts")
     lister.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
@@ -202,6 +207,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             from .solve_cli import run_solve
 
             return run_solve(args)
+        if args.command == "report":
+            from .report_cli import run_report
+
+            return run_report(args)
+        if args.command == "handeye":
+            from .handeye_cli import run_handeye
+
+            return run_handeye(args)
         return _command_check(args)
     except UsageError as error:
         print(f"dqverify: error: {error}", file=sys.stderr)

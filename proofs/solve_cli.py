@@ -1,4 +1,5 @@
-"""``dqverify solve``: minimal F^R-norm solutions of AX - YB = C (paper axyb, Algorithms 4.1, 4.3).
+"""``dqverify solve``: minimal F^R-norm solutions of AX - YB = C (paper axyb, Algorithms 4.1, 4.3),
+and exact solutions of AX = B, XC = D (paper dqsys, Theorem 3.2, Corollaries 3.3-3.5).
 
 Two entry points, wired into :mod:`proofs.cli`:
 
@@ -16,6 +17,16 @@ A matrix is a list of rows; an entry is a list of 8 strings in the component ord
 :mod:`numeric.conventions`: exact rationals (``"-37/100"``) in the exact tier, decimals with
 ``--dps`` significant digits of the tier's value otherwise.  The ball tier reports midpoints
 and, in ``X_radius`` / ``Y_radius`` / ``residual_FR_radius``, the largest radius.
+
+The dqsys problems (``dqsys``, ``dqsys-eta``) are exact only (:func:`numeric.dqsys_solve.solve_dqsys`);
+their output, same schema::
+
+    {"schema", "problem", "equations", "eta", "tier", "input", "sizes", "consistent", "certificate",
+     "solution_set_dimension", "X", "X_source", "formula", "formula_agrees",
+     ["X_formula"], ["residual_FR_squared"]}
+
+``residual_FR_squared`` is present when the problem is inconsistent (X is then the minimal-norm
+least-squares solution), ``X_formula`` when the paper's formula does not solve a consistent problem.
 
 Every certificate of a non-exact tier (ball always, float64/mp with ``--certify``) is computed
 from the *input as given* (exact rationals), by the exact solver, so it certifies the problem
@@ -35,7 +46,8 @@ from typing import Any
 __all__ = ["add_solve_parser", "run_solve", "SOLUTION_SCHEMA", "UNKNOWN_LIMITS"]
 
 SOLUTION_SCHEMA = "dqverify.solution/1"
-PROBLEMS = ("axyb", "axyb-hermitian")
+PROBLEMS = ("axyb", "axyb-hermitian", "dqsys", "dqsys-eta")
+DQSYS_PROBLEMS = ("dqsys", "dqsys-eta")
 TIERS = ("exact", "ball", "mp", "float64")
 #: Refuse up front when the number of real unknowns 8n(p + m) exceeds the tier's limit.
 UNKNOWN_LIMITS = {"exact": 2000, "ball": 2000, "mp": 1200, "float64": 20000}
@@ -49,6 +61,15 @@ problems:
   axyb            AX - YB = C, Algorithm 4.1: test (5) and the minimal F^R-norm solution (7)
                   (the least-squares minimal-norm solution when the system is inconsistent)
   axyb-hermitian  Hermitian X, Y with AX - YB = C, Algorithm 4.3 (square A, B, C of one size)
+  dqsys           AX = B, XC = D (paper dqsys, Theorem 3.2), exact tier only: A m x n, B m x k,
+                  C k x l, D n x l, X n x k.  With only A, B in the file: AX = B (Corollary 3.3);
+                  with only C, D: XC = D (Corollary 3.4); "equations" says which were solved.
+                  Decided by exact ranks of the real system in all 8nk unknowns (at most 600);
+                  X is the paper's formula with free parameters 0 ("formula_agrees" says whether
+                  it really solves the system), or the minimal-norm least-squares solution with
+                  "residual_FR_squared" when the system is inconsistent
+  dqsys-eta       eta-Hermitian X (X^{eta*} = X) with AX = B, Corollary 3.5; needs --eta i|j|k,
+                  A and B square n x n with B eta-Hermitian; exact tier only
 
 forms:
   corrected  V = -N psi(I (x) B^H) N with the conjugation signs (Theorem 3.5 corrected);
@@ -64,6 +85,7 @@ input: a problem JSON (schema dqverify.problem/1) or text in the papers' notatio
   A = [ 0.83 - 0.37i + 0.16j - 0.39k, -0.64 - 0.64i + 0j - 0.43k ; ... ] + [ ... ] eps
   B = [ ... ] + [ ... ] eps
   C = [ ... ] + [ ... ] eps
+  (dqsys: A, B, C, D, or only A, B, or only C, D; dqsys-eta: A, B; other names are ignored)
 
 exit codes: 0 solved, 2 usage or input error (one line on stderr)
 
@@ -72,6 +94,8 @@ examples:
   dqverify solve axyb --input examples/axyb-ex4.2.txt --tier mp --dps 30 --output sol.json
   dqverify solve axyb-hermitian --input examples/axyb-ex4.4.txt --text
   dqverify solve axyb --input problem.json --tier float64 --certify --form printed
+  dqverify solve dqsys --input examples/dqsys-ex4.1.txt
+  dqverify solve dqsys-eta --eta j --input problem.json --text
 """
 
 
@@ -79,24 +103,30 @@ def add_solve_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``solve`` subcommand to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
     solve = subparsers.add_parser(
         "solve",
-        help="solve AX - YB = C (general or Hermitian) in a chosen tier and write the solution JSON",
+        help="solve AX - YB = C (general or Hermitian) in a chosen tier, or AX = B, XC = D "
+             "(general or eta-Hermitian) exactly, and write the solution JSON",
         description="Minimal F^R-norm solution of AX - YB = C over dual quaternions "
                     "(paper axyb, Algorithms 4.1 and 4.3), with an exact consistency certificate "
-                    "and agreement against an exact solve.",
+                    "and agreement against an exact solve; exact solutions of AX = B, XC = D "
+                    "(paper dqsys, Theorem 3.2, Corollaries 3.3-3.5) with an exact rank certificate.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_EPILOG,
     )
     solve.add_argument("problem", choices=PROBLEMS,
-                       help="axyb (general, Algorithm 4.1) or axyb-hermitian (Algorithm 4.3)")
+                       help="axyb (general, Algorithm 4.1), axyb-hermitian (Algorithm 4.3), dqsys "
+                            "(AX = B and/or XC = D, Theorem 3.2) or dqsys-eta (eta-Hermitian AX = B)")
     solve.add_argument("--input", metavar="FILE", type=Path, required=True,
                        help="problem JSON (schema dqverify.problem/1) or papers' notation; "
-                            "must define matrices A, B and C")
-    solve.add_argument("--tier", choices=TIERS, default="exact", help="tier of exactness (default exact)")
+                            "must define matrices A, B and C (axyb); A, B, C, D, or A, B, or C, D (dqsys)")
+    solve.add_argument("--tier", choices=TIERS, default="exact",
+                       help="tier of exactness (default exact; dqsys problems support exact only)")
+    solve.add_argument("--eta", choices=("i", "j", "k"),
+                       help="dqsys-eta only (required there): solve for X with X^{eta*} = X")
     solve.add_argument("--dps", type=int, default=50, metavar="N",
                        help="decimal digits: mp precision, ball precision ceil(3.33 N) + 10 bits, and the "
                             "significant digits of decimal output (default 50)")
-    solve.add_argument("--form", choices=("corrected", "printed"), default="corrected",
-                       help="corrected formulas (default) or the paper's printed ones")
+    solve.add_argument("--form", choices=("corrected", "printed"), default=None,
+                       help="axyb problems: corrected formulas (default) or the paper's printed ones")
     solve.add_argument("--output", metavar="FILE", type=Path,
                        help="write the solution JSON here (atomically) instead of stdout")
     solve.add_argument("--text", action="store_true",
@@ -119,8 +149,8 @@ def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
 
-def _read_input(path: Path, problem: str):
-    """Read A, B, C exactly; check names, problem and sizes.  Returns (A, B, C)."""
+def _read_matrices(path: Path, problem: str) -> dict:
+    """Read every matrix of the input file exactly and check the declared problem."""
     from numeric.notation import NotationError, read_problem
     from numeric.tiers import EXACT
 
@@ -145,14 +175,21 @@ def _read_input(path: Path, problem: str):
         else:
             reason = f"cannot read a number: {_one_line(error)}"
         raise UsageError(f"{path}: {reason}" if str(path) not in reason else reason) from None
+    if declared is not None and declared != problem:
+        raise UsageError(f"{path} declares problem {declared!r} but the command asks for {problem!r}; "
+                         f"run `dqverify solve {declared} ...` or fix the file")
+    return matrices
+
+
+def _read_input(path: Path, problem: str):
+    """Read A, B, C exactly; check names, problem and sizes.  Returns (A, B, C)."""
+    UsageError = _usage_error()
+    matrices = _read_matrices(path, problem)
     missing = [name for name in "ABC" if name not in matrices]
     if missing:
         found = ", ".join(sorted(matrices)) or "none"
         raise UsageError(f"{path}: missing matrix {' and '.join(missing)} (AX - YB = C needs A, B and C); "
                          f"found {found}")
-    if declared is not None and declared != problem:
-        raise UsageError(f"{path} declares problem {declared!r} but the command asks for {problem!r}; "
-                         f"run `dqverify solve {declared} ...` or fix the file")
     A, B, C = matrices["A"], matrices["B"], matrices["C"]
     (m, n), (n2, p), (mc, pc) = A.shape, B.shape, C.shape
     described = f"A is {m}x{n}, B is {n2}x{p}, C is {mc}x{pc}"
@@ -260,13 +297,14 @@ def run_solve(args: argparse.Namespace) -> int:
     from .cli import write_atomic
 
     UsageError = _usage_error()
+    if args.problem in DQSYS_PROBLEMS:
+        return _run_dqsys(args)
+    if getattr(args, "eta", None) is not None:
+        raise UsageError(f"--eta is only for problem dqsys-eta; {args.problem} does not take it")
+    if getattr(args, "form", None) is None:
+        args.form = "corrected"
     tier = _tier(args.tier, args.dps)
-    if args.output is not None:
-        directory = args.output.parent if str(args.output.parent) else Path(".")
-        if not directory.is_dir():
-            raise UsageError(f"cannot write {args.output}: directory {directory} does not exist")
-        if args.output.is_dir():
-            raise UsageError(f"cannot write {args.output}: it is a directory")
+    _check_output(args.output)
     A, B, C = _read_input(args.input, args.problem)
     (m, n), (_, p) = A.shape, B.shape
     unknowns = 8 * n * (p + m)
@@ -355,4 +393,127 @@ def run_solve(args: argparse.Namespace) -> int:
     where = f"; written to {args.output}" if args.output is not None else ""
     print(f"dqverify solve {args.problem} ({args.form}, {tier.describe()}): {state} [{basis}]; {shown}{agree}{where}",
           file=sys.stderr)
+    return 0
+
+
+# --- dqsys: AX = B, XC = D (paper dqsys) -------------------------------------------------------
+
+def _check_output(output: Path | None) -> None:
+    UsageError = _usage_error()
+    if output is not None:
+        directory = output.parent if str(output.parent) else Path(".")
+        if not directory.is_dir():
+            raise UsageError(f"cannot write {output}: directory {directory} does not exist")
+        if output.is_dir():
+            raise UsageError(f"cannot write {output}: it is a directory")
+
+
+def _read_dqsys_input(path: Path, problem: str):
+    """(A, B, C, D) for the equations the file defines; None where a pair is absent."""
+    UsageError = _usage_error()
+    matrices = _read_matrices(path, problem)
+    present = {name: matrices.get(name) for name in "ABCD"}
+    found = ", ".join(sorted(matrices)) or "none"
+    for have, lack, equation in (("A", "B", "AX = B"), ("B", "A", "AX = B"), ("C", "D", "XC = D"),
+                                 ("D", "C", "XC = D")):
+        if present[have] is not None and present[lack] is None:
+            raise UsageError(f"{path}: missing matrix {lack} ({equation} needs {equation[0]} and "
+                             f"{equation[-1]}; {have} is given); found {found}")
+    if problem == "dqsys-eta":
+        if present["A"] is None:
+            raise UsageError(f"{path}: missing matrices A and B (dqsys-eta solves AX = B); found {found}")
+        if present["C"] is not None:
+            raise UsageError(f"{path}: dqsys-eta solves AX = B alone, but the file also defines C and D; "
+                             f"remove them or run `dqverify solve dqsys`")
+    elif present["A"] is None and present["C"] is None:
+        raise UsageError(f"{path}: no equation to solve: dqsys needs A and B (AX = B), C and D (XC = D), "
+                         f"or all four; found {found}")
+    return present["A"], present["B"], present["C"], present["D"]
+
+
+def _run_dqsys(args: argparse.Namespace) -> int:
+    """``solve dqsys`` and ``solve dqsys-eta`` (exact tier only)."""
+    from numeric.dqsys_solve import solve_dqsys
+    from numeric.notation import format_dq_text
+    from numeric.tiers import EXACT
+
+    from . import cli
+    from .cli import write_atomic
+
+    UsageError = _usage_error()
+    if args.tier != "exact":
+        raise UsageError(f"{args.problem} supports only the exact tier (the certificate is exact ranks over Q); "
+                         f"got --tier {args.tier}; drop --tier or use --tier exact")
+    eta = getattr(args, "eta", None)
+    if args.problem == "dqsys-eta" and eta is None:
+        raise UsageError("dqsys-eta needs --eta i, j or k (the eta of X^{eta*} = X)")
+    if args.problem == "dqsys" and eta is not None:
+        raise UsageError("--eta is only for problem dqsys-eta; run `dqverify solve dqsys-eta --eta "
+                         f"{eta} ...` for eta-Hermitian solutions")
+    if getattr(args, "form", None) is not None:
+        raise UsageError(f"--form is only for the axyb problems; {args.problem} evaluates the paper's formula "
+                         f"and reports whether it solves the system (formula_agrees)")
+    _check_output(args.output)
+    A, B, C, D = _read_dqsys_input(args.input, args.problem)
+    try:
+        solution = solve_dqsys(A, B, C, D, eta=eta)
+    except ValueError as error:
+        raise UsageError(f"{args.input}: {_one_line(error)}") from None
+
+    decimals = _Decimals(args.dps)
+    n, k = solution.X.shape
+    sizes: dict[str, Any] = {}
+    if A is not None:
+        sizes.update(m=A.shape[0], n=A.shape[1], k=B.shape[1])
+    if C is not None:
+        sizes.update(k=C.shape[0], l=C.shape[1], n=D.shape[0])
+    sizes["X"] = [n, k]
+    document: dict[str, Any] = {
+        "schema": SOLUTION_SCHEMA,
+        "problem": args.problem,
+        "equations": list(solution.equations),
+        "eta": eta,
+        "tier": EXACT.describe(),
+        "input": str(args.input),
+        "sizes": sizes,
+        "consistent": bool(solution.consistent),
+        "certificate": dict(solution.certificate),
+        "solution_set_dimension": int(solution.solution_set_dimension),
+        "X": _matrix_json(solution.X, True, decimals),
+        "X_source": solution.X_source,
+        "formula": solution.formula,
+        "formula_agrees": bool(solution.formula_agrees),
+    }
+    if solution.X_formula is not None:
+        document["X_formula"] = _matrix_json(solution.X_formula, True, decimals)
+    if not solution.consistent:
+        document["residual_FR_squared"] = _number(solution.residual_FR_squared, True, decimals)
+
+    text = json.dumps(document, indent=1) + "\n"
+    if args.output is not None:
+        try:
+            write_atomic(args.output, text)
+        except cli.UsageError as error:
+            raise UsageError(str(error)) from None
+        except OSError as error:
+            raise UsageError(f"cannot write {args.output}: {error.strerror or error}") from None
+    else:
+        sys.stdout.write(text)
+    if args.text:
+        sys.stdout.write(f"X = {format_dq_text(solution.X)}\n")
+
+    where = f"; written to {args.output}" if args.output is not None else ""
+    cert = solution.certificate
+    ranks = f"rank {cert['rank']} = rank [M | b] {cert['rank_augmented']}" if solution.consistent else \
+        f"rank {cert['rank']} < rank [M | b] {cert['rank_augmented']}"
+    kind = f"{eta}-Hermitian " if eta else ""
+    if solution.consistent:
+        state = (f"consistent, {kind}solution set of real dimension {solution.solution_set_dimension}; "
+                 f"the paper's formula {'solves it' if solution.formula_agrees else 'does NOT solve it'}")
+    else:
+        residual = solution.residual_FR_squared
+        state = (f"inconsistent ({kind}minimal-norm least-squares X, residual^2 = {float(residual):.3g}, "
+                 f"exact rational in the JSON)")
+    print(f"dqverify solve {args.problem} ({', '.join(solution.equations)}; exact): {state} [{ranks}, "
+          f"{cert['unknowns']} unknowns]{where}", file=sys.stderr)
     return 0

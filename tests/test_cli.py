@@ -24,7 +24,7 @@ def test_list_shows_ids_and_expected_verdicts():
     out = run_cli("list")
     assert out.returncode == 0
     assert "axyb:thm2.2" in out.stdout and "PROVED" in out.stdout and "REFUTED" in out.stdout
-    assert "dqsys:thm3.2" in out.stdout and "NOT_CHECKED" in out.stdout
+    assert "dqsys:thm3.2" in out.stdout and "sdqo:thm4.1" in out.stdout and "CONFIRMED" in out.stdout
 
 
 def test_help_teaches():

@@ -3,7 +3,8 @@ calibration" (2022) (``../shared/papers/002_b9cadaf629cca398.txt``).
 
 The claims live in topic modules: :mod:`.sdqo_symbolic` (identities among formulas (4)-(8)),
 :mod:`.sdqo_functions` (formulas (1)-(11), Theorems 2.1-3.6 in the mp tier), and
-:mod:`.sdqo_optimization` (Proposition 3.1, Theorem 4.1 on finite models).  The paper cites a
+:mod:`.sdqo_optimization` (Proposition 3.1, Theorem 4.1 on finite models) and
+:mod:`.sdqo_handeye` (Section 5).  The paper cites a
 "Theorem 2.3" that it does not contain; :func:`_xref` records that as a finding.
 """
 from __future__ import annotations
@@ -53,7 +54,7 @@ def _xref(context: CheckContext) -> CheckResult:
 
 
 def claims() -> list[Claim]:
-    from . import sdqo_functions, sdqo_optimization, sdqo_symbolic
+    from . import sdqo_functions, sdqo_handeye, sdqo_optimization, sdqo_symbolic
 
     xref = Claim(id="sdqo:sec3/cross-references", title="Section 3: cross-references point at existing statements",
                  statement=r"The k-th eigenvalue is a standard function ``by Theorem 2.3''.",
@@ -62,4 +63,4 @@ def claims() -> list[Claim]:
                          "is standard) follows from Theorem 2.1 and is checked on its own.",
                  checks=(Check("citations resolve", "exact", _xref),))
     return [*sdqo_symbolic.claims(), *sdqo_functions.claims(), *sdqo_symbolic.power_claims(),
-            *sdqo_optimization.claims(), xref]
+            *sdqo_optimization.claims(), xref, *sdqo_handeye.claims()]

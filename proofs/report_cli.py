@@ -1,0 +1,120 @@
+"""``dqverify report``: render the results JSON into HTML, LaTeX and PDF (issue #6).
+
+``dqverify report [--results FILE] [--out DIR] [--format html,tex,pdf]``
+
+Without ``--results`` the checks run first (``--quick``, ``--seed``, ``--paper``, ``--claim`` as
+for ``dqverify check``), with one progress line per claim on stderr, and the results are also
+written to ``DIR/results.json``.  The report is rendered from the results document only
+(:mod:`reports`), never from printed output.  Every file is written to a temporary name and
+renamed into place.  Bad input raises :class:`proofs.errors.UsageError` (exit code 2).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import UsageError
+
+__all__ = ["add_report_parser", "run_report", "DEFAULT_OUT", "DEFAULT_BENCH"]
+
+DEFAULT_OUT = Path("reports/build")
+DEFAULT_BENCH = Path(__file__).resolve().parent.parent / "bench" / "handeye-results.json"
+_FORMATS = ("html", "tex", "pdf")
+
+
+def _formats(text: str) -> tuple[str, ...]:
+    chosen = tuple(dict.fromkeys(part.strip().lower() for part in text.split(",") if part.strip()))
+    unknown = [f for f in chosen if f not in _FORMATS]
+    if unknown or not chosen:
+        raise argparse.ArgumentTypeError(
+            f"unknown format {', '.join(unknown) or '(none)'}; choose from {','.join(_FORMATS)}")
+    return chosen
+
+
+def add_report_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``report`` subcommand to ``subparsers`` (the object ``add_subparsers`` returns)."""
+    from .registry import PAPERS
+
+    report = subparsers.add_parser(
+        "report", help="render the results as HTML, LaTeX and PDF (runs the checks without --results)",
+        description="Render a results document (schema dqverify.results/1) into DIR/report.html (one offline "
+                    "file), DIR/report.tex (+ DIR/figures/*.png) and DIR/report.pdf (pdflatex).")
+    report.add_argument("--results", metavar="FILE", type=Path,
+                        help="results JSON written by `dqverify check --json`; without it the checks run first")
+    report.add_argument("--out", metavar="DIR", type=Path, default=DEFAULT_OUT,
+                        help=f"output directory (default {DEFAULT_OUT}; created if missing)")
+    report.add_argument("--format", metavar="LIST", type=_formats, default=_FORMATS, dest="formats",
+                        help="comma-separated subset of html,tex,pdf (default all three)")
+    report.add_argument("--bench", metavar="FILE", type=Path, default=DEFAULT_BENCH,
+                        help="hand-eye benchmark JSON to plot if it exists (default bench/handeye-results.json)")
+    group = report.add_argument_group("when the checks run (no --results)")
+    group.add_argument("--quick", action="store_true", help="smaller sizes and fewer samples")
+    group.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
+    group.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
+    group.add_argument("--claim", action="append", default=[], metavar="ID", help="only this claim (repeatable)")
+    group.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
+    return report
+
+
+def _run_checks(args: argparse.Namespace) -> dict:
+    from .model import CheckContext
+    from .registry import UnknownClaim, default_registry
+    from .runner import results_document, run_claims
+
+    registry = default_registry()
+    if args.claim:
+        try:
+            claims = registry.closure(args.claim)
+        except UnknownClaim as error:
+            raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
+        if args.paper:
+            claims = [c for c in claims if c.paper == args.paper]
+    elif args.paper:
+        claims = registry.for_paper(args.paper)
+    else:
+        claims = list(registry.claims)
+    total = len(claims)
+    counter = {"n": 0}
+
+    def done(outcome) -> None:
+        counter["n"] += 1
+        if not args.no_progress:
+            mark = "ok " if outcome.as_expected else "DIFF"
+            print(f"[{counter['n']:>3}/{total}] [{mark}] {outcome.claim.id:<34} {outcome.verdict.value:<12} "
+                  f"({outcome.seconds:.1f}s)", file=sys.stderr, flush=True)
+
+    run = run_claims(registry, claims, CheckContext(seed=args.seed, quick=args.quick), done=done)
+    return results_document(run, {"paper": args.paper, "claim": args.claim})
+
+
+def run_report(args: argparse.Namespace) -> int:
+    """Run ``dqverify report``; return the exit code (0 when the report was written)."""
+    from reports import PdfError, ResultsError, load_results, validate_results, write_report
+
+    from .cli import write_atomic
+
+    out: Path = args.out
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"cannot write the report: {out} exists and is not a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {out}: {error.strerror}") from None
+    try:
+        if args.results is not None:
+            document = load_results(args.results)
+        else:
+            document = _run_checks(args)
+            validate_results(document, "the checks' results")
+            write_atomic(out / "results.json", json.dumps(document, indent=1, sort_keys=True) + "\n")
+        written = write_report(document, out, args.formats, bench_file=args.bench)
+    except ResultsError as error:
+        raise UsageError(str(error)) from None
+    except PdfError as error:
+        raise UsageError(str(error)) from None
+    for name in ("report.html", "report.tex", "report.pdf"):
+        if name in written:
+            print(f"wrote {written[name]}")
+    return 0

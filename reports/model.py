@@ -1,0 +1,452 @@
+"""The report's view of a ``dqverify.results/1`` document.
+
+Everything the two templates show is computed here, once, from the results JSON: counts per
+paper, findings (every REFUTED claim with its counterexample and corrected form), sections per
+paper, the example comparison tables and the environment stamp.  The templates only lay it out.
+"""
+from __future__ import annotations
+
+import json
+import re
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+__all__ = [
+    "RESULTS_SCHEMA", "VERDICTS", "PAPER_TITLES", "ResultsError", "load_results", "validate_results",
+    "build_view", "pretty_lines", "format_dq",
+]
+
+RESULTS_SCHEMA = "dqverify.results/1"
+#: Verdicts in report order (the order of ``proofs.model.Verdict``; a test keeps them in step).
+VERDICTS = ("PROVED", "CONFIRMED", "REFUTED", "INCONCLUSIVE", "VACUOUS", "NOT_CHECKED")
+VERDICT_MEANING = {
+    "PROVED": "holds symbolically or exactly for every instance in the stated scope",
+    "CONFIRMED": "holds on every sampled instance (exact or high precision), none failed",
+    "REFUTED": "a counterexample exists; it is stored and can be replayed",
+    "INCONCLUSIVE": "ran out of time or precision, or only float64 agreed",
+    "VACUOUS": "no sampled instance met the hypotheses",
+    "NOT_CHECKED": "no check yet",
+}
+PAPER_ORDER = ("axyb", "dqsys", "sdqo")
+PAPER_TITLES = {
+    "axyb": 'Y. Zhang, Y. Li, R. Tao, T. Wang, "Solving dual quaternion matrix equation AX - YB = C", '
+            "Filomat (2025)",
+    "dqsys": 'L.-M. Xie, Q.-W. Wang, "A system of dual quaternion matrix equations with its applications"',
+    "sdqo": 'L. Qi, "Standard dual quaternion optimization and its application in hand-eye calibration" (2022)',
+}
+PAPER_SHORT = {"axyb": "AX - YB = C", "dqsys": "AX = B, XC = D", "sdqo": "standard DQ optimization"}
+#: Claims whose evidence carries a comparison table, and the evidence key of the table.
+EXAMPLE_TABLES = (
+    ("axyb:ex4.2", "comparison", "Example 4.2: printed minimal F^R-norm solution against the exact one"),
+    ("axyb:ex4.4", "comparison_with_general_solution",
+     "Example 4.4: printed 'Hermitian solution' against the exact general minimal-norm solution"),
+)
+COMPONENTS = ("st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k")
+
+
+class ResultsError(ValueError):
+    """The results file is unreadable, malformed or of another schema (one-line message)."""
+
+
+# --- loading ---------------------------------------------------------------------------------------
+
+def load_results(path: str | Path) -> dict:
+    """Read and validate a results file.  Raises :class:`ResultsError` with a one-line message."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ResultsError(f"results file {path} does not exist") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ResultsError(f"cannot read results file {path}: {error}") from None
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ResultsError(f"results file {path} is not JSON: {error.msg} at line {error.lineno}") from None
+    validate_results(document, str(path))
+    return document
+
+
+def validate_results(document: Any, where: str = "results") -> None:
+    """Check the parts of the document the report relies on."""
+    if not isinstance(document, dict):
+        raise ResultsError(f"{where}: expected a JSON object, got {type(document).__name__}")
+    schema = document.get("schema")
+    if schema != RESULTS_SCHEMA:
+        raise ResultsError(f"{where}: schema is {schema!r}, expected {RESULTS_SCHEMA!r}")
+    claims = document.get("claims")
+    if not isinstance(claims, list):
+        raise ResultsError(f"{where}: 'claims' must be a list")
+    seen = set()
+    for index, claim in enumerate(claims):
+        if not isinstance(claim, dict):
+            raise ResultsError(f"{where}: claims[{index}] is not an object")
+        for key in ("id", "verdict", "statement", "scope", "evidence"):
+            if key not in claim:
+                raise ResultsError(f"{where}: claims[{index}] has no {key!r}")
+        if not isinstance(claim["id"], str) or not claim["id"]:
+            raise ResultsError(f"{where}: claims[{index}] has no valid id")
+        if claim["id"] in seen:
+            raise ResultsError(f"{where}: claim id {claim['id']!r} occurs twice")
+        seen.add(claim["id"])
+        if claim["verdict"] not in VERDICTS:
+            raise ResultsError(f"{where}: claim {claim['id']}: unknown verdict {claim['verdict']!r}")
+        if not isinstance(claim["evidence"], list) or not all(isinstance(e, dict) for e in claim["evidence"]):
+            raise ResultsError(f"{where}: claim {claim['id']}: 'evidence' must be a list of objects")
+
+
+# --- pretty printing of counterexamples and evidence -------------------------------------------------
+
+_NUMBER = re.compile(r"^-?\d+(/\d+)?$|^-?\d*\.\d+([eE][-+]?\d+)?$|^-?\d+[eE][-+]?\d+$")
+MAX_NUMBER = 12          # longer exact numbers are shown as ~decimals
+MAX_ROWS = 4             # matrices: rows and columns shown
+MAX_ITEMS = 8            # lists: items shown
+MAX_TEXT = 240           # strings: characters shown
+
+
+def _is_scalar(value: Any) -> bool:
+    return value is None or isinstance(value, (bool, int, float, str))
+
+
+def _num(value: Any) -> str:
+    """A number, shortened: long exact rationals become ``~`` six significant digits."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    text = str(value)
+    if isinstance(value, int) or re.fullmatch(r"-?\d{1,24}", text):
+        return text                                   # integers (seeds, ranks) stay exact
+    if len(text) > MAX_NUMBER and _NUMBER.match(text):
+        try:
+            return "~" + f"{float(Fraction(text)):.6g}"
+        except (ValueError, ZeroDivisionError, OverflowError):
+            pass
+    return text
+
+
+def _is_number(value: Any) -> bool:
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)) or (
+        isinstance(value, str) and bool(_NUMBER.match(value)))
+
+
+def _quaternion(parts: list, units=("", "i", "j", "k")) -> str:
+    terms = []
+    for coefficient, unit in zip(parts, units):
+        text = _num(coefficient)
+        if text in ("0", "0.0", "-0", "0/1"):
+            continue
+        negative = text.startswith("-")
+        magnitude = text[1:] if negative else text
+        if unit and magnitude == "1":
+            magnitude = ""
+        terms.append(("- " if negative else "+ ") + magnitude + unit)
+    if not terms:
+        return "0"
+    joined = " ".join(terms)
+    return joined[2:] if joined.startswith("+ ") else "-" + joined[2:]
+
+
+def format_dq(entry: list, eps: str = "eps") -> str:
+    """One dual quaternion from its 8 components ``[st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k]``.
+
+    >>> format_dq(["-3", "0", "1", "-2", "2", "-1", "-3", "2"])
+    '(-3 + j - 2k) + eps(2 - i - 3j + 2k)'
+    >>> format_dq([1, 0, 0, 0, 0, 0, 0, 0])
+    '1'
+    """
+    standard, dual = _quaternion(entry[:4]), _quaternion(entry[4:])
+    if dual == "0":
+        return standard
+    left = standard if re.fullmatch(r"-?[\w./~]+", standard) else f"({standard})"
+    return f"{left} + {eps}({dual})"
+
+
+def _is_dq(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 8 and all(_is_number(v) for v in value)
+
+
+def _is_dq_matrix(value: Any) -> bool:
+    return (isinstance(value, list) and value and all(isinstance(r, list) and r for r in value)
+            and all(_is_dq(e) for r in value for e in r)
+            and len({len(r) for r in value}) == 1)
+
+
+def _is_real_matrix(value: Any) -> bool:
+    return (isinstance(value, list) and value and all(isinstance(r, list) and r for r in value)
+            and all(_is_number(e) for r in value for e in r) and len({len(r) for r in value}) == 1)
+
+
+def _cut(items: list, limit: int) -> tuple[list, int]:
+    return (items[:limit], len(items) - limit) if len(items) > limit else (items, 0)
+
+
+def _format_value(value: Any, eps: str) -> list[str]:
+    """Lines for one value."""
+    if _is_dq_matrix(value) and len(value) == 1 and len(value[0]) == 1:
+        return [format_dq(value[0][0], eps)]
+    if _is_dq_matrix(value):
+        rows, more_rows = _cut(value, MAX_ROWS)
+        lines = []
+        for row in rows:
+            cells, more_cols = _cut(row, MAX_ROWS)
+            text = "; ".join(format_dq(e, eps) for e in cells)
+            lines.append("[ " + text + (f"; ... {more_cols} more" if more_cols else "") + " ]")
+        if more_rows:
+            lines.append(f"... {more_rows} more rows")
+        shape = f"{len(value)} x {len(value[0])} dual quaternion matrix"
+        return [shape + ":"] + ["  " + line for line in lines]
+    if _is_real_matrix(value):
+        if all(len(r) == 1 for r in value):                     # a column vector
+            items, more = _cut([_num(r[0]) for r in value], 3 * MAX_ITEMS)
+            return ["[" + ", ".join(items) + (f", ... {more} more" if more else "") + "]^T"]
+        rows, more_rows = _cut(value, 2 * MAX_ROWS)
+        lines = []
+        for row in rows:
+            cells, more_cols = _cut(row, 2 * MAX_ROWS)
+            lines.append("[" + ", ".join(_num(c) for c in cells) + (", ..." if more_cols else "") + "]")
+        if more_rows:
+            lines.append(f"... {more_rows} more rows")
+        return lines
+    if _is_dq(value):
+        return [format_dq(value, eps)]
+    if isinstance(value, dict):
+        if all(_is_scalar(v) for v in value.values()):
+            return [", ".join(f"{k}: {_format_scalar(v)}" for k, v in value.items())]
+        lines = []
+        for key, item in value.items():
+            sub = _format_value(item, eps)
+            if len(sub) == 1:
+                lines.append(f"{key}: {sub[0]}")
+            else:
+                lines.append(f"{key}:")
+                lines.extend("  " + s for s in sub)
+        return lines
+    if isinstance(value, list):
+        items, more = _cut(value, MAX_ITEMS)
+        if all(_is_scalar(v) for v in items):
+            return ["[" + ", ".join(_format_scalar(v) for v in items) + (f", ... {more} more" if more else "") + "]"]
+        lines = []
+        for item in items:
+            sub = _format_value(item, eps)
+            lines.append("- " + sub[0])
+            lines.extend("  " + s for s in sub[1:])
+        if more:
+            lines.append(f"... {more} more")
+        return lines
+    return [_format_scalar(value)]
+
+
+def _format_scalar(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, str) and not _is_number(value):
+        return value if len(value) <= MAX_TEXT else value[:MAX_TEXT] + f"... ({len(value) - MAX_TEXT} more characters)"
+    return _num(value)
+
+
+def pretty_lines(value: Any, eps: str = "eps") -> list[dict]:
+    """A counterexample (or evidence) as ``[{"key": ..., "lines": [...]}]``, truncated sensibly:
+    dual quaternion matrices as entries ``a + bi + cj + dk + eps(...)`` (at most 4 x 4 shown), long
+    exact rationals as ``~`` six digits, lists after 8 items, text after 240 characters.
+
+    >>> pretty_lines({"sizes": [1, 1, 1], "A": [[["1", "0", "0", "0", "0", "2", "0", "0"]]]})
+    [{'key': 'sizes', 'lines': ['[1, 1, 1]']}, {'key': 'A', 'lines': ['1 + eps(2i)']}]
+    """
+    if value is None:
+        return []
+    if not isinstance(value, dict):
+        return [{"key": "", "lines": _format_value(value, eps)}]
+    out = []
+    for key, item in value.items():
+        lines = _format_value(item, eps)
+        out.append({"key": str(key), "lines": lines})
+    return out
+
+
+# --- the view ------------------------------------------------------------------------------------
+
+def _paper_of(claim: dict) -> str:
+    return claim.get("paper") or claim["id"].split(":", 1)[0]
+
+
+def _scope_parts(scope: str) -> list[str]:
+    """A claim's scope split at its per-method parts: ``[symbolic] ...; [exact] ...``."""
+    parts = [p.strip() for p in re.split(r";\s*(?=\[[a-z0-9_ -]+\])", str(scope or "")) if p.strip()]
+    return parts or [""]
+
+
+def _check_view(check: dict) -> dict:
+    evidence = check.get("evidence") or {}
+    counts = evidence.get("counts") if isinstance(evidence.get("counts"), dict) else {}
+    scope = str(check.get("scope", ""))
+    if counts and all(f"{k}: {v}" in scope for k, v in counts.items()):
+        counts = {}                                   # the scope already states the counts
+    facts = []
+    for key, value in evidence.items():
+        if key in ("counts", "comparison", "comparison_with_general_solution"):
+            continue
+        if _is_scalar(value) or (isinstance(value, dict) and all(_is_scalar(v) for v in value.values())
+                                 and len(value) <= 8) or (isinstance(value, list) and len(value) <= 12
+                                                          and all(_is_scalar(v) for v in value)):
+            facts.append({"key": str(key), "value": _format_value(value, "eps")[0]})
+    return {
+        "name": check.get("name", ""),
+        "method": check.get("method", ""),
+        "role": check.get("role", "decide"),
+        "outcome": check.get("outcome", ""),
+        "scope": check.get("scope", ""),
+        "instances": check.get("instances"),
+        "reason": check.get("reason", ""),
+        "description": check.get("description", ""),
+        "counts": [{"key": str(k), "value": v} for k, v in counts.items()],
+        "facts": facts[:10],
+        "has_counterexample": bool(check.get("counterexample")),
+    }
+
+
+def _table_view(claim: dict, key: str, caption: str) -> dict | None:
+    for check in claim.get("evidence", []):
+        rows = (check.get("evidence") or {}).get(key)
+        if isinstance(rows, list) and rows and all(isinstance(r, dict) for r in rows):
+            shaped = []
+            for row in rows:
+                shaped.append({
+                    "entry": str(row.get("entry", "")),
+                    "printed": str(row.get("printed", "")),
+                    "ours": str(row.get("ours", "")),
+                    "movement_bound": str(row.get("movement_bound", "")),
+                    "allowed": str(row.get("allowed", "")),
+                    "difference": str(row.get("difference", "")),
+                    "match": bool(row.get("match")),
+                    "within_rounding": row.get("within_rounding"),
+                })
+            mismatches = [r for r in shaped if not r["match"]]
+            return {
+                "claim": claim["id"], "verdict": claim["verdict"], "key": key, "caption": caption,
+                "check": check.get("name", ""), "rows": shaped, "mismatches": len(mismatches),
+                "beyond_rounding": sum(1 for r in shaped if r["within_rounding"] is False),
+                "mismatch_entries": [r["entry"] for r in mismatches],
+            }
+    return None
+
+
+def _corrected_for(claim_id: str, by_id: dict) -> dict | None:
+    """The ``<id>/corrected`` claim, else the corrected form of the claim it is a part of."""
+    candidates = [claim_id + "/corrected"]
+    head = claim_id
+    while "/" in head:
+        head = head.rsplit("/", 1)[0]
+        candidates.append(head + "/corrected")
+    for index, candidate in enumerate(candidates):
+        if candidate in by_id and candidate != claim_id:
+            return {"claim": by_id[candidate], "of_parent": index > 0}
+    return None
+
+
+def build_view(document: dict, *, extra: dict | None = None) -> dict:
+    """The view model both templates render.  ``document`` must be a valid results document."""
+    validate_results(document)
+    claims = document["claims"]
+    by_id = {c["id"]: c for c in claims}
+    papers = [p for p in PAPER_ORDER if any(_paper_of(c) == p for c in claims)]
+    papers += sorted({_paper_of(c) for c in claims} - set(papers))
+
+    views = {}
+    for claim in claims:
+        uses = [{"id": u, "verdict": (claim.get("uses_status") or {}).get(u, by_id.get(u, {}).get("verdict", "not run")),
+                 "linked": u in by_id} for u in claim.get("uses", [])]
+        parts = [{"id": p, "verdict": by_id[p]["verdict"] if p in by_id else "not run", "linked": p in by_id}
+                 for p in claim.get("parts", [])]
+        views[claim["id"]] = {
+            "id": claim["id"],
+            "paper": _paper_of(claim),
+            "label": claim.get("label", ""),
+            "title": claim.get("title") or claim["id"],
+            "statement": claim.get("statement", ""),
+            "form": claim.get("form", "printed"),
+            "reading": claim.get("reading", ""),
+            "hypotheses": list(claim.get("hypotheses") or []),
+            "verdict": claim["verdict"],
+            "expected": claim.get("expected", claim["verdict"]),
+            "as_expected": claim.get("as_expected", claim.get("expected", claim["verdict"]) == claim["verdict"]),
+            "scope": claim.get("scope", ""),
+            "scope_parts": _scope_parts(claim.get("scope", "")),
+            "reason": claim.get("reason", ""),
+            "methods": list(claim.get("methods") or sorted({e.get("method", "") for e in claim["evidence"]})),
+            "uses": uses,
+            "parts": parts,
+            "rests_on_unverified": list(claim.get("rests_on_unverified") or []),
+            "checks": [_check_view(e) for e in claim["evidence"]],
+            "refuted": claim["verdict"] == "REFUTED",
+            "seconds": (document.get("timing") or {}).get("claims", {}).get(claim["id"]),
+        }
+
+    counts = []
+    for paper in papers:
+        row = {v: 0 for v in VERDICTS}
+        for claim in claims:
+            if _paper_of(claim) == paper:
+                row[claim["verdict"]] += 1
+        counts.append({"paper": paper, "counts": row, "total": sum(row.values())})
+    totals = {v: sum(r["counts"][v] for r in counts) for v in VERDICTS}
+
+    findings = []
+    for claim in claims:
+        if claim["verdict"] != "REFUTED":
+            continue
+        corrected = _corrected_for(claim["id"], by_id)
+        refuting = [e.get("name", "") for e in claim["evidence"] if e.get("outcome") == "refuted"]
+        refuted_parts = [p for p in claim.get("parts", []) if by_id.get(p, {}).get("verdict") == "REFUTED"]
+        findings.append({
+            "claim": views[claim["id"]],
+            "counterexample": claim.get("counterexample"),
+            "refuting_checks": refuting,
+            "refuted_parts": refuted_parts,
+            "corrected": views[corrected["claim"]["id"]] if corrected else None,
+            "corrected_of_parent": bool(corrected and corrected["of_parent"]),
+        })
+
+    tables = [t for t in (_table_view(by_id[cid], key, caption) for cid, key, caption in EXAMPLE_TABLES
+                          if cid in by_id) if t]
+
+    environment = document.get("environment") or {}
+    stamp = [
+        ("generated", document.get("generated", "unknown")),
+        ("seed", document.get("seed", "unknown")),
+        ("quick", "yes" if document.get("quick") else "no"),
+        ("git revision", environment.get("git_revision", "unknown")),
+        ("dqverify", environment.get("dqverify", "unknown")),
+        ("python", environment.get("python", "unknown")),
+        ("platform", environment.get("platform", "unknown")),
+    ]
+    stamp += [(name, version) for name, version in sorted((environment.get("packages") or {}).items())]
+    options = document.get("options") or {}
+    if any(options.values()):
+        stamp.append(("selection", ", ".join(f"{k}={v}" for k, v in sorted(options.items()) if v)))
+    total_seconds = (document.get("timing") or {}).get("total_seconds")
+    if total_seconds is not None:
+        stamp.append(("check time", f"{total_seconds:.1f} s"))
+
+    unexpected = [c["id"] for c in claims if not views[c["id"]]["as_expected"]]
+    return {
+        "schema": document["schema"],
+        "verdicts": VERDICTS,
+        "verdict_meaning": VERDICT_MEANING,
+        "papers": [{"key": p, "title": PAPER_TITLES.get(p, p), "short": PAPER_SHORT.get(p, p),
+                    "claims": [views[c["id"]] for c in claims if _paper_of(c) == p]} for p in papers],
+        "counts": counts,
+        "totals": totals,
+        "n_claims": len(claims),
+        "findings": findings,
+        "tables": tables,
+        "stamp": [{"key": k, "value": str(v)} for k, v in stamp],
+        "generated": document.get("generated", "unknown"),
+        "seed": document.get("seed"),
+        "quick": bool(document.get("quick")),
+        "git_revision": environment.get("git_revision", "unknown"),
+        "unexpected": unexpected,
+        "claims": views,
+        **(extra or {}),
+    }
