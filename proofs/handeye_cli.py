@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -158,23 +156,6 @@ def _load(args) -> tuple[Any, dict]:
     return ps, info
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise UsageError(f"cannot write {path}: directory {directory} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
 def _matrix_text(name: str, M) -> str:
     rows = "\n".join("  [" + "  ".join(f"{v: .9f}" for v in row) + "]" for row in M)
     return f"{name} =\n{rows}"
@@ -224,7 +205,9 @@ def run_handeye(args: argparse.Namespace) -> int:
                                "translation_error": float(np.linalg.norm(result.X[:3, 3] - T[:3, 3]))}
     text = json.dumps(doc, indent=1)
     if args.output is not None:
-        _write_atomic(Path(args.output), text + "\n")
+        from .cli import write_atomic          # one atomic writer for every command
+
+        write_atomic(Path(args.output), text + "\n")
     if args.format == "json":
         print(text)
     else:

@@ -37,6 +37,9 @@ RANK_DEFICIENT_SEED = 20240607
 
 # --- helpers -------------------------------------------------------------------------------------
 
+from tests.handwritten import conj_transpose as dq_conjugate_transpose  # noqa: E402
+from tests.handwritten import dq_matmul, dq_sub, entries, fractions_of, squared_norm  # noqa: E402,F401
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="dqverify")
     add_solve_parser(parser.add_subparsers(dest="command"))
@@ -70,65 +73,8 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
                           text=True, timeout=120, cwd=cwd or ROOT)
 
 
-def fractions_of(matrix_json: list) -> list[list[list[Fraction]]]:
-    """A solution matrix (rows of entries of 8 strings) as Fractions; decimals are read exactly."""
-    return [[[Fraction(v) for v in entry] for entry in row] for row in matrix_json]
-
-
-# Hand-written Hamilton product (q0 + q1 i + q2 j + q3 k), independent of numeric.conventions.
-def _qmul(a, b):
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
-    return (a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-            a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-            a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0)
-
-
-def _dqmul(a, b):
-    """(a_st + a_I eps)(b_st + b_I eps) = a_st b_st + (a_st b_I + a_I b_st) eps, 8 components."""
-    st = _qmul(a[:4], b[:4])
-    dual = [x + y for x, y in zip(_qmul(a[:4], b[4:]), _qmul(a[4:], b[:4]))]
-    return list(st) + dual
-
-
-def dq_matmul(X, Z):
-    """Product of matrices given as nested lists [row][col][8 Fractions]."""
-    rows, inner, cols = len(X), len(Z), len(Z[0])
-    assert len(X[0]) == inner
-    out = []
-    for i in range(rows):
-        row = []
-        for j in range(cols):
-            acc = [Fraction(0)] * 8
-            for k in range(inner):
-                acc = [s + t for s, t in zip(acc, _dqmul(X[i][k], Z[k][j]))]
-            row.append(acc)
-        out.append(row)
-    return out
-
-
-def dq_sub(X, Z):
-    return [[[s - t for s, t in zip(x, z)] for x, z in zip(rx, rz)] for rx, rz in zip(X, Z)]
-
-
-def entries(M: DQMatrix) -> list[list[list[Fraction]]]:
-    m, n = M.shape
-    lists = M.to_fraction_lists()          # [component][row][col]
-    return [[[lists[c][i][j] for c in range(8)] for j in range(n)] for i in range(m)]
-
-
-def dq_conjugate_transpose(X):
-    signs = (1, -1, -1, -1, 1, -1, -1, -1)
-    return [[[s * v for s, v in zip(signs, X[j][i])] for j in range(len(X))] for i in range(len(X[0]))]
-
-
 def problem_matrices(path: Path) -> dict[str, list]:
     return {name: entries(M) for name, M in parse_text(path.read_text().replace("problem:", "#")).items()}
-
-
-def squared_norm(R) -> Fraction:
-    return sum((v * v for row in R for entry in row for v in entry), Fraction(0))
 
 
 def problem_json(path: Path, matrices: dict[str, list], problem: str | None = None) -> Path:

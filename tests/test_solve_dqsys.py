@@ -52,45 +52,10 @@ UNIT = {"i": (0, 1, 0, 0), "j": (0, 0, 1, 0), "k": (0, 0, 0, 1)}
 
 # --- hand-written dual quaternion arithmetic over Fractions ---------------------------------------
 
-def _qmul(a, b):
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
-    return (a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-            a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-            a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0)
-
-
-def _dqmul(a, b):
-    st_ = _qmul(a[:4], b[:4])
-    dual = [x + y for x, y in zip(_qmul(a[:4], b[4:]), _qmul(a[4:], b[:4]))]
-    return list(st_) + dual
-
-
-def dq_matmul(X, Z):
-    """Product of matrices as nested lists [row][col][8 Fractions]."""
-    assert len(X[0]) == len(Z)
-    out = []
-    for i in range(len(X)):
-        row = []
-        for j in range(len(Z[0])):
-            acc = [Fraction(0)] * 8
-            for t in range(len(Z)):
-                acc = [s + v for s, v in zip(acc, _dqmul(X[i][t], Z[t][j]))]
-            row.append(acc)
-        out.append(row)
-    return out
-
-
-def entries(M: DQMatrix) -> list:
-    m, n = M.shape
-    lists = M.to_fraction_lists()          # [component][row][col]
-    return [[[Fraction(lists[c][i][j]) for c in range(8)] for j in range(n)] for i in range(m)]
-
-
-def conj_transpose(X):
-    return [[[s * v for s, v in zip(SIGNS, X[j][i])] for j in range(len(X))] for i in range(len(X[0]))]
-
+from tests.handwritten import conj_transpose, dq_matmul, entries, fractions_of  # noqa: E402,F401
+from tests.handwritten import dq_sub as minus  # noqa: E402
+from tests.handwritten import qmul as _qmul  # noqa: E402
+from tests.handwritten import squared_norm as sq_norm  # noqa: E402
 
 def _eta_q(eta, q):
     """``-eta q^- eta`` for one quaternion (4 Fractions)."""
@@ -105,20 +70,8 @@ def eta_conj(eta, X):
             for a in range(len(X[0]))]
 
 
-def sq_norm(R) -> Fraction:
-    return sum((v * v for row in R for e in row for v in e), Fraction(0))
-
-
-def minus(X, Z):
-    return [[[s - t for s, t in zip(x, z)] for x, z in zip(rx, rz)] for rx, rz in zip(X, Z)]
-
-
 def dq(rows) -> DQMatrix:
     return DQMatrix.from_entries(rows, EXACT)
-
-
-def fractions_of(matrix_json):
-    return [[[Fraction(v) for v in e] for e in row] for row in matrix_json]
 
 
 # --- the independent real system -----------------------------------------------------------------
