@@ -68,25 +68,82 @@ def _nonzero_entry(difference: sympy.ImmutableMatrix) -> tuple[int, int, sympy.E
     return None
 
 
-def _integer_instance(case: SymbolicCase, label: str, lhs: Any, rhs: Any, rng: np.random.Generator,
-                      tries: int = 60) -> dict | None:
+def _free_symbols(case: SymbolicCase) -> list[sympy.Symbol]:
     symbols: set[sympy.Symbol] = set()
     for value in case.inputs.values():
         symbols |= value.free_symbols
-    ordered = sorted(symbols, key=lambda s: s.name)
+    return sorted(symbols, key=lambda s: s.name)
+
+
+def _instance_at(case: SymbolicCase, label: str, lhs: Any, rhs: Any, values: dict) -> dict | None:
+    """The counterexample record at the integer point ``values``, or ``None`` if the sides agree there."""
     difference = _as_matrix(lhs) - _as_matrix(rhs)
+    evaluated = difference.subs(values)
+    if any(sympy.expand(x) != 0 for x in evaluated):
+        return {
+            "identity": label,
+            "inputs": {name: entries_of(value.subs(values)) for name, value in case.inputs.items()},
+            "lhs": entries_of(_as_matrix(lhs).subs(values)),
+            "rhs": entries_of(_as_matrix(rhs).subs(values)),
+            "note": "inputs are exact integers; entries list components in convention order ([1, i, j, k] for quaternions, [st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k] for dual quaternions)",
+        }
+    return None
+
+
+def _integer_instance(case: SymbolicCase, label: str, lhs: Any, rhs: Any, rng: np.random.Generator,
+                      tries: int = 60) -> dict | None:
+    ordered = _free_symbols(case)
     for _ in range(tries):
         values = {s: int(v) for s, v in zip(ordered, rng.integers(-3, 4, size=len(ordered)))}
-        evaluated = difference.subs(values)
-        if any(sympy.expand(x) != 0 for x in evaluated):
-            return {
-                "identity": label,
-                "inputs": {name: entries_of(value.subs(values)) for name, value in case.inputs.items()},
-                "lhs": entries_of(_as_matrix(lhs).subs(values)),
-                "rhs": entries_of(_as_matrix(rhs).subs(values)),
-                "note": "inputs are exact integers; entries list components in convention order ([1, i, j, k] for quaternions, [st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k] for dual quaternions)",
-            }
+        found = _instance_at(case, label, lhs, rhs, values)
+        if found is not None:
+            return found
     return None
+
+
+def _values_from_inputs(case: SymbolicCase, inputs: Any) -> dict | None:
+    """Recover the integer point from stored ``inputs`` (the output of :func:`entries_of`).
+
+    Every generic entry that is a plain symbol takes the stored value; entries that are
+    expressions must then evaluate to what was stored.  ``None`` when the stored inputs do
+    not fit the generic ones (then the caller re-searches with the stored seed).
+    """
+    if not isinstance(inputs, dict):
+        return None
+    values: dict = {}
+    pending: list[tuple[sympy.Expr, sympy.Expr]] = []
+
+    def take(generic: Any, stored: Any) -> None:
+        number = sympy.Rational(str(stored))
+        if isinstance(generic, sympy.Symbol):
+            if values.setdefault(generic, number) != number:
+                raise ValueError("inconsistent stored inputs")
+        else:
+            pending.append((sympy.sympify(generic), number))
+
+    try:
+        for name, value in case.inputs.items():
+            stored = inputs[name]
+            if hasattr(value, "components"):
+                comps = value.components
+                rows, cols = comps[0].shape
+                for i in range(rows):
+                    for j in range(cols):
+                        for c, comp in enumerate(comps):
+                            take(comp[i, j], stored[i][j][c])
+            elif isinstance(value, sympy.MatrixBase):
+                for i in range(value.shape[0]):
+                    for j in range(value.shape[1]):
+                        take(value[i, j], stored[i][j])
+            else:
+                take(value, stored)
+    except (KeyError, IndexError, TypeError, ValueError, sympy.SympifyError):
+        return None
+    if set(_free_symbols(case)) - set(values):
+        return None
+    if any(sympy.expand(generic.subs(values) - number) != 0 for generic, number in pending):
+        return None
+    return values
 
 
 def symbolic_identity_check(
@@ -132,7 +189,67 @@ def symbolic_identity_check(
                            {"sizes": [list(s) for s in grid], "identities": [s[0] for s in build(tuple(grid[0])).sides]},
                            None, checked)
 
+    def replay(counterexample: dict) -> CheckResult:
+        """Rebuild the case at the stored sizes and re-evaluate the stored identity.
+
+        With stored integer ``inputs`` the sides are evaluated at exactly that point; if the
+        inputs cannot be matched, the integer search is repeated with the stored ``seed``
+        (it is deterministic); without either, the generic difference is expanded again.
+        """
+        sizes, identity = _replay_fields(counterexample, size_names)
+        case = build(sizes)
+        sides = {side_label: (lhs, rhs) for side_label, lhs, rhs in case.sides}
+        if identity not in sides:
+            raise ValueError(f"the check has no identity {identity!r} at {size_names} = {sizes}")
+        lhs, rhs = sides[identity]
+        scope = f"replay of {identity!r} at ({size_names}) = {sizes}"
+        lhs_m, rhs_m = _as_matrix(lhs), _as_matrix(rhs)
+        base = {"sizes": list(sizes), "size_names": size_names}
+        if lhs_m.shape != rhs_m.shape:
+            counter = {"identity": identity, **base, "shapes": [list(lhs_m.shape), list(rhs_m.shape)],
+                       "note": "the two sides do not even have the same shape"}
+            return CheckResult("refuted", scope + ", shapes compared", "symbolic", {}, counter, 1,
+                               f"{identity}: shapes differ at {size_names}={sizes}")
+        how = "generic symbols"
+        counter = None
+        values = _values_from_inputs(case, counterexample.get("inputs")) if "inputs" in counterexample else None
+        if values is not None:
+            how = "the stored integer inputs"
+            counter = _instance_at(case, identity, lhs, rhs, values)
+        elif isinstance(counterexample.get("seed"), int) and not isinstance(counterexample.get("seed"), bool) \
+                and counterexample["seed"] >= 0 and "inputs" in counterexample:
+            how = f"an integer search with the stored seed {counterexample['seed']}"
+            counter = _integer_instance(case, identity, lhs, rhs, np.random.default_rng(counterexample["seed"]))
+        else:
+            found = _nonzero_entry(lhs_m - rhs_m)
+            if found is not None:
+                i, j, expr = found
+                counter = {"identity": identity, "generic_difference_entry": [i, j, str(expr)[:400]]}
+        scope = f"{scope} with {how}"
+        if counter is None:
+            return CheckResult("proved", scope, "symbolic", {"replayed": how}, None, 1)
+        counter.update(base)
+        if "seed" in counterexample:
+            counter["seed"] = counterexample["seed"]
+        return CheckResult("refuted", scope, "symbolic", {"replayed": how}, counter, 1,
+                           f"{identity} fails at {size_names} = {sizes}")
+
+    replay.kind = "symbolic"
+    run.replay = replay
     return run
+
+
+def _replay_fields(counterexample: Any, size_names: str) -> tuple[tuple[int, ...], str]:
+    if not isinstance(counterexample, dict):
+        raise ValueError("a counterexample is a JSON object")
+    sizes = counterexample.get("sizes")
+    if not isinstance(sizes, list) or not all(isinstance(v, int) and not isinstance(v, bool) and 0 < v <= 12
+                                              for v in sizes):
+        raise ValueError(f"the counterexample has no valid \"sizes\" ({size_names}): need a list of small positive integers")
+    identity = counterexample.get("identity")
+    if not isinstance(identity, str):
+        raise ValueError("the counterexample does not name its \"identity\"")
+    return tuple(sizes), identity
 
 
 @dataclass
@@ -183,6 +300,28 @@ def sampled_check(
         return CheckResult("confirmed", scope + "; counts " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.counts.items())),
                            method, evidence, None, count)
 
+    def replay(counterexample: dict) -> CheckResult:
+        """Re-run the one seeded instance ``np.random.default_rng([base, index])``."""
+        if not isinstance(counterexample, dict):
+            raise ValueError("a counterexample is a JSON object")
+        seed = counterexample.get("seed")
+        if not (isinstance(seed, list) and len(seed) == 2
+                and all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 64 for v in seed)):
+            raise ValueError("the counterexample has no valid \"seed\": need [base, index], two non-negative integers")
+        base, index = seed
+        tally = Tally()
+        counter = sample(np.random.default_rng([base, index]), tally)
+        scope = f"replay of seeded instance {index} ({describe}), base seed {base}"
+        evidence = {"counts": dict(tally.counts), "base_seed": base}
+        if counter is None:
+            return CheckResult("confirmed", scope, method, evidence, None, 1)
+        counter = dict(counter)
+        counter["seed"] = [base, index]
+        what = counter.get("part", "the statement fails")
+        return CheckResult("refuted", scope, method, evidence, counter, 1, f"{what} (seeded instance {index})")
+
+    replay.kind = "sampled"
+    run.replay = replay
     return run
 
 

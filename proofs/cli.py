@@ -17,7 +17,7 @@ from .errors import UsageError
 from .junit import junit_xml
 from .model import CheckContext, Verdict
 from .registry import PAPERS, UnknownClaim, default_registry
-from .runner import results_document, run_claims
+from .runner import DEFAULT_TIMEOUT, results_document, run_claims
 
 __all__ = ["main", "write_atomic", "UsageError"]
 
@@ -33,12 +33,29 @@ verdicts:
   NOT_CHECKED   no check yet
 
 exit codes: 0 all verdicts as expected, 1 a verdict differs, 2 usage or input error
+  with --baseline FILE: 0 every claim in both the baseline and this run has the same
+    verdict, 1 a verdict changed or a baseline claim no longer exists (missing); claims
+    new in this run are reported and do not fail; baseline claims not selected by
+    --paper/--claim are ignored; 2 the baseline cannot be read, is not
+    dqverify.results/1 or has no claims.  Differences from the expected verdicts are
+    still printed but do not decide the exit code.
+  with --claim ID --replay FILE: 0 the stored counterexample reproduces (the check still
+    fails on it), 1 it no longer fails, 2 FILE is unreadable or holds no counterexample
+    of ID.  FILE is a results file, one claim record from it, or a bare counterexample.
+  Ctrl-C: 130, and nothing is written.
+
+time budget: --timeout SECONDS (default 300) per claim.  Each claim's checks run in a
+  forked child process; a claim that overruns is killed and becomes INCONCLUSIVE
+  ("exceeded the N s budget") and the run goes on.  --timeout 0 runs in-process with no
+  budget.
 
 examples:
   dqverify list --paper axyb
   dqverify check --paper axyb --json results.json
   dqverify check --claim axyb:thm2.2 --claim axyb:lem2.9 --seed 7
   dqverify check --quick --junit junit.xml
+  dqverify check --baseline results-baseline.json
+  dqverify check --claim axyb:thm3.5 --replay results.json
 """
 
 
@@ -46,6 +63,16 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
         self.print_usage(sys.stderr)
         raise SystemExit(f"dqverify: error: {message}") from None
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number of seconds: {text!r}") from None
+    if not value >= 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"the budget must be 0 (none) or a positive number of seconds, not {text!r}")
+    return value
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -88,6 +115,13 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("--junit", metavar="FILE", type=Path, help="write JUnit XML, one test case per claim")
     check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
     check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    check.add_argument("--timeout", type=_seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
+                       help="time budget per claim (default %(default)g); an overrun is INCONCLUSIVE; 0 disables")
+    check.add_argument("--baseline", metavar="FILE", type=Path,
+                       help="compare the verdicts with this results file instead of the expected verdicts "
+                            "(exit codes below)")
+    check.add_argument("--replay", metavar="FILE", type=Path,
+                       help="with one --claim: re-run the counterexample stored in FILE (exit codes below)")
 
     from .handeye_cli import add_handeye_parser
     from .solve_cli import add_solve_parser
@@ -140,9 +174,16 @@ def _command_check(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
+    if args.replay is not None:
+        return _command_replay(args)
     for target in (args.json, args.junit):
         if target is not None and not (target.parent if str(target.parent) else Path(".")).is_dir():
             raise UsageError(f"cannot write {target}: directory {target.parent} does not exist")
+    baseline = None
+    if args.baseline is not None:
+        from .baseline import load_baseline
+
+        baseline = load_baseline(args.baseline)      # read first: a bad baseline fails before the run
     registry, claims = _select(args)
     context = CheckContext(seed=args.seed, quick=args.quick)
     err = Console(stderr=True)
@@ -162,7 +203,7 @@ def _command_check(args: argparse.Namespace) -> int:
                 print(f"[{mark}] {outcome.claim.id:<28} {outcome.verdict.value:<12} ({outcome.seconds:.1f}s)",
                       file=sys.stderr, flush=True)
 
-        run = run_claims(registry, claims, context, progress=on_start, done=on_done)
+        run = run_claims(registry, claims, context, progress=on_start, done=on_done, timeout=args.timeout)
 
     options = {"paper": args.paper, "claim": args.claim}
     document = results_document(run, options)
@@ -189,9 +230,56 @@ def _command_check(args: argparse.Namespace) -> int:
         for o in unexpected:
             diff.add_row(o.claim.id, o.claim.expected.value, o.verdict.value, o.decision.reason)
         out.print(diff)
+    if baseline is not None:
+        return _report_baseline(baseline, run, registry, out)
+    if unexpected:
         return EXIT_DIFFERS
     out.print("every verdict is as expected")
     return EXIT_OK
+
+
+def _report_baseline(baseline, run, registry, out) -> int:
+    from rich.table import Table
+
+    from .baseline import compare
+
+    now = {o.claim.id: o.verdict.value for o in run.outcomes}
+    result = compare(baseline, now, registry.ids())
+    if (baseline.seed, baseline.quick) != (run.seed, run.quick):
+        out.print(f"note: the baseline was made with seed {baseline.seed}{', quick' if baseline.quick else ''}; "
+                  f"this run uses seed {run.seed}{', quick' if run.quick else ''}")
+    if result.changed or result.missing:
+        table = Table(title=f"verdicts that differ from the baseline {baseline.path}", title_style="bold red")
+        table.add_column("claim")
+        table.add_column("baseline")
+        table.add_column("now")
+        for claim_id, before, after in result.changed:
+            table.add_row(claim_id, before, after)
+        for claim_id, before in result.missing:
+            table.add_row(claim_id, before, "missing (no such claim now)")
+        out.print(table)
+    if result.new:
+        out.print(f"new claims, not in the baseline (not a failure): "
+                  f"{', '.join(f'{c} {v}' for c, v in result.new)}")
+    out.print(f"baseline: {result.unchanged} unchanged, {len(result.changed)} changed, {len(result.missing)} missing, "
+              f"{len(result.new)} new, {result.out_of_scope} not selected")
+    return EXIT_OK if result.ok else EXIT_DIFFERS
+
+
+def _command_replay(args: argparse.Namespace) -> int:
+    from .replay import replay_claim
+
+    if len(args.claim) != 1:
+        raise UsageError("--replay needs exactly one --claim ID")
+    for flag, value in (("--baseline", args.baseline), ("--json", args.json), ("--junit", args.junit),
+                        ("--paper", args.paper)):
+        if value is not None:
+            raise UsageError(f"--replay cannot be combined with {flag}")
+    try:
+        claim = default_registry().get(args.claim[0])
+    except UnknownClaim as error:
+        raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
+    return replay_claim(claim, args.replay, args.seed, args.quick, sys.stdout)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

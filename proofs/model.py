@@ -108,6 +108,13 @@ class Check:
     A corroborating check can refute a claim or make it inconclusive, but it does not
     weaken a proof: it extends evidence (for example, exact samples beyond the sizes
     a symbolic proof covered).
+
+    ``replay`` re-runs one stored counterexample: it takes the counterexample dict (as
+    stored in the results JSON) and returns a :class:`CheckResult`, ``refuted`` when the
+    instance still fails.  When it is not given, it is taken from ``run.replay`` if the
+    run function carries one (:func:`proofs.checks.sampled_check` and
+    :func:`proofs.checks.symbolic_identity_check` do); otherwise it stays ``None`` and a
+    replay re-runs the whole check, which is deterministic for a given seed.
     """
 
     name: str
@@ -115,12 +122,15 @@ class Check:
     run: Callable[[CheckContext], CheckResult]
     description: str = ""
     role: str = "decide"
+    replay: Callable[[dict], CheckResult] | None = None
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}")
         if self.role not in ("decide", "corroborate"):
             raise ValueError(f"unknown role {self.role!r}")
+        if self.replay is None and callable(getattr(self.run, "replay", None)):
+            object.__setattr__(self, "replay", self.run.replay)
 
 
 @dataclass(frozen=True)

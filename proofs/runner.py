@@ -2,10 +2,15 @@
 from __future__ import annotations
 
 import datetime as _dt
+import multiprocessing
+import os
 import platform
+import signal
 import subprocess
+import sys
 import time
 import traceback
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
@@ -13,10 +18,12 @@ from typing import Callable, Iterable
 from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, combine, combine_parts, jsonable
 from .registry import Registry
 
-__all__ = ["ClaimOutcome", "RunResult", "run_claims", "results_document", "environment", "RESULTS_SCHEMA"]
+__all__ = ["ClaimOutcome", "RunResult", "run_claims", "results_document", "environment", "RESULTS_SCHEMA",
+           "DEFAULT_TIMEOUT", "fork_available"]
 
 RESULTS_SCHEMA = "dqverify.results/1"
 _GOOD = (Verdict.PROVED, Verdict.CONFIRMED)
+DEFAULT_TIMEOUT = 300.0
 
 
 @dataclass
@@ -63,16 +70,126 @@ def _run_check(check: Check, context: CheckContext) -> CheckResult:
                            evidence={"error": detail}, reason=f"check {check.name} raised {detail}")
 
 
+def fork_available() -> bool:
+    """Whether claims can run in forked children (POSIX 'fork' start method)."""
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+def _portable(result: CheckResult) -> CheckResult:
+    """The result with JSON-ready evidence, so it crosses the pipe from a child unchanged.
+
+    The results document applies :func:`jsonable` anyway, so this does not change it."""
+    return CheckResult(result.outcome, result.scope, result.method, jsonable(result.evidence),
+                       jsonable(result.counterexample), int(result.instances), str(result.reason))
+
+
+def _child(checks: tuple[Check, ...], context: CheckContext, connection) -> None:
+    """In the forked child: run the checks one by one, sending each result as it is done."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)    # the parent handles Ctrl-C and kills us
+    try:
+        for index, check in enumerate(checks):
+            result = _portable(_run_check(check, context))
+            try:
+                connection.send((index, result))
+            except Exception as error:                # e.g. evidence that does not pickle
+                detail = traceback.format_exception_only(type(error), error)[-1].strip()
+                connection.send((index, CheckResult("inconclusive", "the result could not be sent back", check.method,
+                                                    evidence={"error": detail},
+                                                    reason=f"check {check.name}: result not transferable ({detail})")))
+        connection.send(("done", None))
+    finally:
+        connection.close()
+
+
+def _stop(process) -> None:
+    if process.is_alive():
+        try:
+            os.kill(process.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+    process.join()
+
+
+def _run_forked(claim: Claim, context: CheckContext, timeout: float) -> tuple[list[CheckResult], str]:
+    """Run a claim's checks in a forked child within ``timeout`` seconds (0: no budget).
+
+    Returns the results (one per check) and, when the budget was exceeded or the child died,
+    the reason; checks that did not finish are INCONCLUSIVE."""
+    fork = multiprocessing.get_context("fork")
+    receive, send = fork.Pipe(duplex=False)
+    process = fork.Process(target=_child, args=(claim.checks, context, send), daemon=True,
+                           name=f"dqverify {claim.id}")
+    results: dict[int, CheckResult] = {}
+    problem = ""
+    for stream in (sys.stdout, sys.stderr):               # nothing buffered is written twice
+        try:
+            stream.flush()
+        except (AttributeError, OSError, ValueError):
+            pass
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)   # "multi-threaded, fork() may deadlock" (3.12+)
+        process.start()
+    send.close()
+    deadline = time.monotonic() + timeout if timeout > 0 else None
+    try:
+        while True:
+            remaining = None if deadline is None else max(0.0, deadline - time.monotonic())
+            if not receive.poll(remaining):
+                problem = f"exceeded the {timeout:g} s budget"
+                break
+            try:
+                index, result = receive.recv()
+            except EOFError:
+                process.join()
+                problem = f"the check process died (exit code {process.exitcode})"
+                break
+            if index == "done":
+                break
+            results[index] = result
+    finally:
+        _stop(process)
+        receive.close()
+    out = []
+    for index, check in enumerate(claim.checks):
+        if index in results:
+            out.append(results[index])
+        elif problem and index == len(results):
+            out.append(CheckResult("inconclusive", f"stopped: {problem}", check.method,
+                                   evidence={"stopped": problem}, reason=problem))
+        else:
+            out.append(CheckResult("inconclusive", f"not run: the claim {problem}", check.method,
+                                   evidence={"stopped": problem}, reason=f"not run: the claim {problem}"))
+    return out, problem
+
+
+_WARNED: list[bool] = []
+
+
 def run_claims(
     registry: Registry,
     claims: Iterable[Claim],
     context: CheckContext,
     progress: Callable[[Claim, int, int], None] | None = None,
     done: Callable[[ClaimOutcome], None] | None = None,
+    timeout: float | None = None,
 ) -> RunResult:
-    """Run ``claims`` (parts first), then compute verdicts and the status of their ``uses``."""
+    """Run ``claims`` (parts first), then compute verdicts and the status of their ``uses``.
+
+    With ``timeout`` (seconds per claim, > 0) each claim's checks run in a forked child
+    process; a claim that overruns is killed and becomes INCONCLUSIVE with the reason
+    "exceeded the N s budget".  ``None`` or ``0`` runs in-process without a budget.  Where
+    the 'fork' start method is unavailable the checks run in-process, with a warning.
+    A KeyboardInterrupt kills the running child and propagates.
+    """
     ordered = list(claims)
     ordered.sort(key=lambda c: bool(c.parts))        # parts before the claims made of them
+    forked = bool(timeout) and timeout > 0
+    if forked and not fork_available():
+        forked = False
+        if not _WARNED:
+            _WARNED.append(True)
+            print("dqverify: warning: the 'fork' start method is unavailable here; checks run in-process "
+                  "without a time budget", file=sys.stderr)
     start = time.perf_counter()
     decided: dict[str, ClaimOutcome] = {}
     for index, claim in enumerate(ordered):
@@ -84,8 +201,15 @@ def run_claims(
             decision = combine_parts(verdicts)
             outcome = ClaimOutcome(claim, decision)
         else:
-            pairs = [(check, _run_check(check, context)) for check in claim.checks]
+            problem = ""
+            if forked and claim.checks:
+                results, problem = _run_forked(claim, context, float(timeout))
+            else:
+                results = [_run_check(check, context) for check in claim.checks]
+            pairs = list(zip(claim.checks, results))
             decision = combine([r for _, r in pairs], [c.role for c, _ in pairs])
+            if problem:
+                decision = Decision(Verdict.INCONCLUSIVE, decision.scope, problem)
             outcome = ClaimOutcome(claim, decision, pairs)
         outcome.seconds = time.perf_counter() - began
         decided[claim.id] = outcome
@@ -153,7 +277,8 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
             "evidence": jsonable(result.evidence),
             "counterexample": jsonable(result.counterexample),
         })
-    counterexample = next((c["counterexample"] for c in checks if c["counterexample"]), None)
+    refuting = next((c for c in checks if c["counterexample"]), None)
+    counterexample = refuting["counterexample"] if refuting else None
     weak = {k: v for k, v in outcome.uses_status.items() if v not in (Verdict.PROVED.value, Verdict.CONFIRMED.value)}
     return {
         "id": claim.id,
@@ -177,6 +302,7 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
         "parts": list(claim.parts),
         "evidence": checks,
         "counterexample": counterexample,
+        "counterexample_check": refuting["name"] if refuting else None,
     }
 
 
