@@ -137,7 +137,8 @@ def _build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _select(args: argparse.Namespace):
+def select_claims(args: argparse.Namespace):
+    """The registry and the claims picked by ``--claim`` (with their parts) and ``--paper``."""
     registry = default_registry()
     if args.claim:
         try:
@@ -184,7 +185,7 @@ def _command_check(args: argparse.Namespace) -> int:
         from .baseline import load_baseline
 
         baseline = load_baseline(args.baseline)      # read first: a bad baseline fails before the run
-    registry, claims = _select(args)
+    registry, claims = select_claims(args)
     context = CheckContext(seed=args.seed, quick=args.quick)
     err = Console(stderr=True)
     out = Console(width=140)

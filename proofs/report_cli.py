@@ -60,21 +60,10 @@ def add_report_parser(subparsers) -> argparse.ArgumentParser:
 
 def _run_checks(args: argparse.Namespace) -> dict:
     from .model import CheckContext
-    from .registry import UnknownClaim, default_registry
+    from .cli import select_claims
     from .runner import results_document, run_claims
 
-    registry = default_registry()
-    if args.claim:
-        try:
-            claims = registry.closure(args.claim)
-        except UnknownClaim as error:
-            raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
-        if args.paper:
-            claims = [c for c in claims if c.paper == args.paper]
-    elif args.paper:
-        claims = registry.for_paper(args.paper)
-    else:
-        claims = list(registry.claims)
+    registry, claims = select_claims(args)
     total = len(claims)
     counter = {"n": 0}
 

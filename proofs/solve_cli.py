@@ -145,6 +145,24 @@ def _usage_error() -> type:
     return UsageError
 
 
+def _emit(document: dict, args) -> None:
+    """The solution JSON to ``--output`` (atomically) or to stdout."""
+    from . import cli
+    from .cli import write_atomic
+
+    UsageError = _usage_error()
+    text = json.dumps(document, indent=1) + "\n"
+    if args.output is None:
+        sys.stdout.write(text)
+        return
+    try:
+        write_atomic(args.output, text)
+    except cli.UsageError as error:
+        raise UsageError(str(error)) from None
+    except OSError as error:
+        raise UsageError(f"cannot write {args.output}: {error.strerror or error}") from None
+
+
 def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
@@ -291,10 +309,7 @@ def _agreement(solution, reference, tier) -> dict:
 def run_solve(args: argparse.Namespace) -> int:
     """Run ``dqverify solve`` with parsed ``args``; 0 on success, :class:`UsageError` on bad input."""
     from numeric.notation import format_dq_text
-    from numeric.tiers import EXACT, to_fraction
-
-    from . import cli
-    from .cli import write_atomic
+    from numeric.tiers import to_fraction
 
     UsageError = _usage_error()
     if args.problem in DQSYS_PROBLEMS:
@@ -365,16 +380,7 @@ def run_solve(args: argparse.Namespace) -> int:
     else:
         document["agreement"] = _agreement(solution, reference, tier)
 
-    text = json.dumps(document, indent=1) + "\n"
-    if args.output is not None:
-        try:
-            write_atomic(args.output, text)
-        except cli.UsageError as error:
-            raise UsageError(str(error)) from None
-        except OSError as error:
-            raise UsageError(f"cannot write {args.output}: {error.strerror or error}") from None
-    else:
-        sys.stdout.write(text)
+    _emit(document, args)
     if args.text:
         digits = None if tier.is_exact else args.dps
         sys.stdout.write(f"X = {format_dq_text(solution.X, digits)}\nY = {format_dq_text(solution.Y, digits)}\n")
@@ -437,9 +443,6 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     from numeric.notation import format_dq_text
     from numeric.tiers import EXACT
 
-    from . import cli
-    from .cli import write_atomic
-
     UsageError = _usage_error()
     if args.tier != "exact":
         raise UsageError(f"{args.problem} supports only the exact tier (the certificate is exact ranks over Q); "
@@ -489,16 +492,7 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     if not solution.consistent:
         document["residual_FR_squared"] = _number(solution.residual_FR_squared, True, decimals)
 
-    text = json.dumps(document, indent=1) + "\n"
-    if args.output is not None:
-        try:
-            write_atomic(args.output, text)
-        except cli.UsageError as error:
-            raise UsageError(str(error)) from None
-        except OSError as error:
-            raise UsageError(f"cannot write {args.output}: {error.strerror or error}") from None
-    else:
-        sys.stdout.write(text)
+    _emit(document, args)
     if args.text:
         sys.stdout.write(f"X = {format_dq_text(solution.X)}\n")
 
