@@ -29,7 +29,7 @@ from .conventions import (
     PSI_PRINTED_PATTERN,
     QUATERNION_TABLE,
 )
-from .tiers import EXACT, FLOAT64, Tier, to_fraction
+from .tiers import EXACT, Tier, to_fraction
 
 __all__ = ["QMatrix", "DQMatrix", "quaternion_unit"]
 

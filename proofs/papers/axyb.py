@@ -124,7 +124,7 @@ def _build_psic_product(sizes):
 def _numeric_psi_sample(rng, tally: Tally):
     """Independent implementation (numeric, table-driven product), exact tier, sizes 1..5."""
     m, n, p = (int(v) for v in rng.integers(1, 6, size=3))
-    tally.add(f"sizes up to 5")
+    tally.add("sizes up to 5")
     X, Y = DQMatrix.random_integer(m, n, rng), DQMatrix.random_integer(m, n, rng)
     Z = DQMatrix.random_integer(n, p, rng)
     lam = int(rng.integers(-5, 6))
@@ -442,7 +442,7 @@ def _lem29_sample(rng, tally: Tally):
     rank_a = Q.rank(A)
     solvable = Q.rank(np.hstack([A, b])) == rank_a                  # ground truth, no pseudoinverse
     tally.add("consistent" if solvable else "inconsistent")
-    tally.add(f"rank deficient" if rank_a < min(m, n) else "full rank")
+    tally.add("rank deficient" if rank_a < min(m, n) else "full rank")
     P = Q.pinv(A)
     penrose = [(A @ P @ A == A).all(), (P @ A @ P == P).all(), ((A @ P).T == A @ P).all(), ((P @ A).T == P @ A).all()]
     if not all(penrose):

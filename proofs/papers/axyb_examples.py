@@ -12,10 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from numeric import EXACT, FLOAT64
+from numeric import FLOAT64
 from numeric.axyb import (
     coefficient_matrix,
-    hermitian_basis_matrix,
     perturbation_norm_bound,
     residual_fr,
     rhs_vector,

@@ -304,7 +304,6 @@ def _matrix_vs_map_sample(rng, tally):
 
 def _thm35_corrected_sample(rng, tally):
     A, B, C = _axyb_instance(rng, tally)
-    (m, n), p = A.shape, B.shape[1]
     truth = axyb_ground_truth(A, B, C)
     M = coefficient_matrix(A, B, "corrected")
     c = rhs_vector(C)

@@ -23,7 +23,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import sympy
 
 from numeric import EXACT, DQMatrix, QMatrix
 from numeric.dqsys import (
@@ -45,10 +44,9 @@ from numeric.dqsys import (
 )
 from numeric.notation import read_problem
 from symbolic import DualQuaternionMatrix as SDQ
-from symbolic import QuaternionMatrix as SQ
 
 from ..bruteforce import solution_set
-from ..checks import SymbolicCase, Tally, sampled_check, size_grid, symbolic_identity_check
+from ..checks import SymbolicCase, sampled_check, size_grid, symbolic_identity_check
 from ..dqsys_instances import (
     SYSTEM_KINDS,
     eta_hermitian,

@@ -14,8 +14,6 @@ still holds, because the standard part of ln q^ is ln q whatever (9) says.
 """
 from __future__ import annotations
 
-import math
-
 import mpmath
 import numpy as np
 
@@ -32,7 +30,7 @@ from numeric.dqfunctions import (
 )
 from numeric.dual import DualNumber
 
-from ..checks import Tally, sampled_check
+from ..checks import sampled_check
 from ..model import Check, Claim, Verdict
 
 __all__ = ["claims"]

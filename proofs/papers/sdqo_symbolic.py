@@ -145,7 +145,7 @@ def _build_power_corrected(sizes):
     _, du_real = _dq_power((a, 0, 0, 0), (b, 0, 0, 0), m)
     return SymbolicCase({}, [
         (f"dual part of (x + eps x_d)^{m} = sum_j x^j x_d x^({m}-1-j)", sympy.Matrix(du), sympy.Matrix(corrected)),
-        (f"for dual numbers: m a^(m-1) b", sympy.Matrix([du_real[0]]), sympy.Matrix([m * a ** (m - 1) * b])),
+        ("for dual numbers: m a^(m-1) b", sympy.Matrix([du_real[0]]), sympy.Matrix([m * a ** (m - 1) * b])),
     ])
 
 
