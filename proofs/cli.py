@@ -126,11 +126,13 @@ def _build_parser() -> argparse.ArgumentParser:
     from .handeye_cli import add_handeye_parser
     from .solve_cli import add_solve_parser
 
+    from .oracle_cli import add_oracle_parser
     from .report_cli import add_report_parser
 
     add_solve_parser(sub)
     add_handeye_parser(sub)
     add_report_parser(sub)
+    add_oracle_parser(sub)
 
     lister = sub.add_parser("list", help="print claim ids, titles and expected verdicts")
     lister.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
@@ -296,6 +298,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from .solve_cli import run_solve
 
             return run_solve(args)
+        if args.command == "oracle":
+            from .oracle_cli import run_oracle
+
+            return run_oracle(args)
         if args.command == "report":
             from .report_cli import run_report
 

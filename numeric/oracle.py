@@ -1,0 +1,700 @@
+"""Reference oracle: exact test vectors for dual quaternion matrix equations (``dqverify.vectors/1``).
+
+Every vector has exact rational inputs and, for each output, the exact rational answer (solved in
+the :data:`numeric.tiers.EXACT` tier) where it exists, 50-significant-digit decimals and a
+certified bound on ``|decimal - true value|``.  An output without an exact rational value (a
+square root) is enclosed with ball arithmetic (:func:`numeric.tiers.ball_tier`); its bound is the
+ball radius plus the decimal rounding.
+
+Each vector states a tolerance policy for a float64 implementation::
+
+    tolerance = c * cond**cond_power * 2**-52 * scale + bound
+
+and an answer passes when ``max |candidate - reference|`` over every entry and component of
+every output is at most the tolerance (integer outputs must be equal).  ``cond`` is the 2-norm
+condition number ``sigma_max / sigma_min_nonzero`` of the real system matrix, computed in mpmath
+at 30 digits from the exact rationals (the ranks come from the exact tier).
+
+:func:`build_corpus` generates the vectors; :func:`float64_answers` runs this project's own
+float64 solvers on one vector (a candidate implementation used by the tests).
+"""
+from __future__ import annotations
+
+import decimal
+import math
+from fractions import Fraction
+from typing import Any, Callable
+
+import mpmath
+import numpy as np
+
+from .conventions import PSI_PRINTED_PATTERN
+from .matrices import DQMatrix, QMatrix
+from .tiers import EXACT, FLOAT64, ball_tier, to_fraction
+
+__all__ = [
+    "SCHEMA_ID", "COMPONENTS", "DIGITS", "UNIT_ROUNDOFF", "FAMILIES", "VECTOR_SCHEMA",
+    "build_corpus", "build_family", "float64_answers", "reference_array", "decode_value",
+    "grade_vector", "frac_str", "decimal_str",
+]
+
+SCHEMA_ID = "dqverify.vectors/1"
+COMPONENTS = ["st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k"]
+DIGITS = 50
+UNIT_ROUNDOFF = 2.0 ** -52
+FAMILIES = ("axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig", "handeye")
+_NCOMP = {"dq": 8, "q": 4}
+
+
+# --- numbers ---------------------------------------------------------------------------------------
+def frac_str(value: Any) -> str:
+    """``"p/q"`` (or ``"p"``) of an exact rational.
+
+    >>> frac_str(Fraction(-3, 4)), frac_str(2)
+    ('-3/4', '2')
+    """
+    f = to_fraction(value)
+    return str(f.numerator) if f.denominator == 1 else f"{f.numerator}/{f.denominator}"
+
+
+def decimal_str(value: Fraction, digits: int = DIGITS) -> str:
+    """``value`` correctly rounded to ``digits`` significant digits (half-even).
+
+    >>> decimal_str(Fraction(1, 3), 5)
+    '0.33333'
+    """
+    f = to_fraction(value)
+    ctx = decimal.Context(prec=digits, rounding=decimal.ROUND_HALF_EVEN)
+    d = ctx.divide(decimal.Decimal(f.numerator), decimal.Decimal(f.denominator))
+    text = str(d)
+    if "E" in text:
+        text = format(d, "e") if abs(d.adjusted()) > 20 else format(d, "f")
+    return text
+
+
+def _upper_float(value: Fraction) -> float:
+    """A float >= the nonnegative rational ``value``."""
+    x = float(value)
+    if Fraction(x) < value:
+        x = math.nextafter(x, math.inf)
+    return x
+
+
+# --- encoding of values ---------------------------------------------------------------------------
+def _fractions(array: np.ndarray) -> np.ndarray:
+    out = np.empty(np.shape(array), dtype=object)
+    for index, v in np.ndenumerate(np.asarray(array, dtype=object)):
+        out[index] = to_fraction(v)
+    return out
+
+
+def _layout(kind: str, array: np.ndarray) -> np.ndarray:
+    """Canonical array -> JSON layout: dq/q (c, m, n) -> rows, entries, components."""
+    return np.transpose(array, (1, 2, 0)) if kind in _NCOMP else array
+
+
+def _unlayout(kind: str, array: np.ndarray) -> np.ndarray:
+    return np.transpose(array, (2, 0, 1)) if kind in _NCOMP else array
+
+
+def encode_exact(kind: str, array: Any) -> dict:
+    """A value with exact rationals: ``kind`` is ``dq`` (8, m, n), ``q`` (4, m, n) or ``real``."""
+    fr = _fractions(array)
+    laid = _layout(kind, fr)
+    decimals = np.empty(laid.shape, dtype=object)
+    exact = np.empty(laid.shape, dtype=object)
+    bound = Fraction(0)
+    for index, f in np.ndenumerate(laid):
+        d = decimal_str(f)
+        decimals[index] = d
+        exact[index] = frac_str(f)
+        bound = max(bound, abs(Fraction(d) - f))
+    shape = list(fr.shape[1:]) if kind in _NCOMP else list(fr.shape)
+    return {"type": kind, "shape": shape, "exact": exact.tolist(), "decimal": decimals.tolist(),
+            "bound": _upper_float(bound), "bound_basis": "decimal rounding of the exact value"}
+
+
+def encode_ball(value: Any) -> dict:
+    """A real scalar enclosed by a ball (an ``arb``): no exact value, decimals of the midpoint."""
+    mid = to_fraction(value)
+    rad = to_fraction(value.rad())
+    d = decimal_str(mid)
+    bound = rad + abs(Fraction(d) - mid)
+    return {"type": "real", "shape": [], "exact": None, "decimal": d, "bound": _upper_float(bound),
+            "bound_basis": "ball arithmetic (python-flint arb, 200 bits): radius plus decimal rounding"}
+
+
+def encode_int(value: int) -> dict:
+    return {"type": "int", "shape": [], "exact": str(int(value)), "decimal": str(int(value)), "bound": 0.0,
+            "bound_basis": "exact integer"}
+
+
+def reference_array(value: dict) -> np.ndarray:
+    """The canonical float64 array of an encoded value (dq/q: (c, m, n); real: its shape)."""
+    arr = np.vectorize(lambda s: float(Fraction(s)), otypes=[float])(np.asarray(value["decimal"], dtype=object))
+    return _unlayout(value["type"], np.asarray(arr, dtype=float))
+
+
+def reference_fractions(value: dict) -> np.ndarray:
+    arr = np.vectorize(Fraction, otypes=[object])(np.asarray(value["exact"], dtype=object))
+    return _unlayout(value["type"], arr)
+
+
+def expected_shape(value: dict) -> tuple[int, ...]:
+    kind = value["type"]
+    if kind in _NCOMP:
+        return (_NCOMP[kind], *value["shape"])
+    return tuple(value["shape"])
+
+
+def decode_value(spec: dict, candidate: Any, layout: str = "json") -> np.ndarray:
+    """A candidate's answer for one output, as the canonical float64 array.
+
+    JSON candidates give either the nested list (JSON layout: rows, entries, components; numbers
+    or numeric strings) or an object with ``"decimal"``, ``"exact"`` or ``"value"``.  ``.mat``
+    candidates give the canonical array ((8, m, n), (4, m, n) or the real shape).
+    Raises ``ValueError`` when the value cannot be read or has the wrong shape.
+    """
+    if isinstance(candidate, dict):
+        for key in ("decimal", "value", "exact"):
+            if key in candidate and candidate[key] is not None:
+                candidate = candidate[key]
+                break
+        else:
+            raise ValueError("the output object has no 'decimal', 'value' or 'exact'")
+
+    def number(x):
+        if isinstance(x, bool):
+            raise ValueError("booleans are not numbers")
+        if isinstance(x, str):
+            return float(Fraction(x.strip()))
+        return float(x)
+
+    try:
+        raw = np.asarray(candidate, dtype=object)
+        arr = np.vectorize(number, otypes=[float])(raw) if raw.size else raw.astype(float)
+        arr = np.asarray(arr, dtype=float)
+    except (TypeError, ValueError, ZeroDivisionError) as error:
+        raise ValueError(f"not a numeric array: {error}") from None
+    if layout == "json":
+        want_json = tuple(_layout(spec["type"], np.zeros(expected_shape(spec))).shape)
+        if arr.shape != want_json:
+            raise ValueError(f"shape {list(arr.shape)}, expected {list(want_json)} (rows, entries, components)")
+        arr = _unlayout(spec["type"], arr)
+    else:
+        want = expected_shape(spec)
+        if arr.shape != want and arr.size == int(np.prod(want)):
+            arr = arr.reshape(want)                      # MATLAB drops trailing singleton dimensions
+        if arr.shape != want:
+            raise ValueError(f"shape {list(arr.shape)}, expected {list(want)}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("non-finite entries")
+    return arr
+
+
+# --- condition numbers (mp, from exact rationals) -------------------------------------------------
+_MP = mpmath.MPContext()
+_MP.dps = 30
+
+
+def condition_number(matrix: np.ndarray) -> float:
+    """``sigma_max / sigma_rank`` of an exact real matrix: rank exactly, singular values in mp (30 digits)."""
+    ex = EXACT.asarray(matrix)
+    rank = EXACT.rank(ex)
+    if rank == 0:
+        return 1.0
+    rows = [[_MP.mpf(int(f.numerator)) / int(f.denominator) for f in map(to_fraction, row)] for row in ex]
+    M = _MP.matrix(rows)
+    if M.rows > M.cols:
+        M = M.T
+    sigma = sorted((abs(s) for s in _MP.svd_r(M, compute_uv=False)), reverse=True)
+    return float(sigma[0] / sigma[rank - 1])
+
+
+def _tolerance(c: float, cond: float, power: int, scale: float, note: str) -> dict:
+    return {"policy": "tolerance = c * cond**cond_power * unit_roundoff * scale + bound (per output)",
+            "error": "max over entries and components of |candidate - reference|",
+            "c": float(c), "cond": float(cond), "cond_power": int(power), "unit_roundoff": UNIT_ROUNDOFF,
+            "scale": float(scale), "absolute": float(c * cond ** power * UNIT_ROUNDOFF * scale), "note": note}
+
+
+def _scale(*values: dict) -> float:
+    top = 1.0
+    for v in values:
+        if v["type"] != "int":
+            top = max(top, float(np.max(np.abs(reference_array(v)))) if np.size(reference_array(v)) else 0.0)
+    return top
+
+
+def _vector(family: str, vid: str, member: str, operation: str, description: str, inputs: dict, outputs: dict,
+            tolerance: dict, details: dict | None = None) -> dict:
+    return {"schema": SCHEMA_ID, "id": vid, "family": family, "member": member, "operation": operation,
+            "description": description, "components": COMPONENTS, "digits": DIGITS,
+            "inputs": inputs, "outputs": outputs, "tolerance": tolerance, "details": details or {}}
+
+
+# --- instance helpers ------------------------------------------------------------------------------
+def _rand(rng, m, n, cls=DQMatrix, bound=3):
+    return cls.random_integer(m, n, rng, EXACT, bound)
+
+
+def _lowrank(rng, m, n, r, cls=DQMatrix):
+    return _rand(rng, m, r, cls, 2) @ _rand(rng, r, n, cls, 2)
+
+
+def _small(k: int):
+    return EXACT.scalar(Fraction(1, 10 ** k))
+
+
+def _dq(M: DQMatrix | QMatrix) -> dict:
+    return encode_exact("dq" if isinstance(M, DQMatrix) else "q", M.data)
+
+
+def _hermitian(rng, n):
+    R = _rand(rng, n, n, bound=2)
+    return R + R.H
+
+
+def _ball_sqrt(value: Any):
+    tier = ball_tier(200)
+    with tier.context():
+        return tier.scalar(to_fraction(value)).sqrt()
+
+
+# --- families --------------------------------------------------------------------------------------
+def _family_axyb(rng) -> list[dict]:
+    from .axyb import coefficient_matrix, residual_fr, solve_axyb
+
+    out = []
+    cases = []
+    A, B = _rand(rng, 2, 2), _rand(rng, 2, 2)
+    cases.append(("well-01", "well-conditioned, consistent", A, B, True))
+    A = _lowrank(rng, 2, 2, 1) + _rand(rng, 2, 2, bound=1).scale(_small(3))
+    B = _lowrank(rng, 2, 2, 1) + _rand(rng, 2, 2, bound=1).scale(_small(3))
+    cases.append(("ill-01", "ill-conditioned: A = F G + 1e-3 E and B likewise (nearly rank 1), consistent",
+                  A, B, True))
+    cases.append(("rankdef-01", "rank-deficient A and B (rank 1), consistent", _lowrank(rng, 2, 2, 1),
+                  _lowrank(rng, 2, 2, 1), True))
+    cases.append(("inconsistent-01", "rank-deficient A and B, C random: inconsistent, least-squares answer",
+                  _lowrank(rng, 2, 2, 1), _lowrank(rng, 2, 2, 1), False))
+    for member, text, A, B, consistent in cases:
+        if consistent:
+            C = A @ _rand(rng, 2, 2) - _rand(rng, 2, 2) @ B
+        else:
+            C = _rand(rng, 2, 2)
+        sol = solve_axyb(A, B, C)
+        if sol.consistent != consistent:
+            C = _rand(rng, 2, 2, bound=5)
+            sol = solve_axyb(A, B, C)
+        if sol.consistent != consistent:                      # pragma: no cover - generator invariant
+            raise ArithmeticError(f"axyb {member}: consistency is not as built")
+        M = coefficient_matrix(A, B)
+        cond = condition_number(M)
+        outputs = {"X": _dq(sol.X), "Y": _dq(sol.Y)}
+        if not consistent:
+            outputs["residual_FR"] = encode_ball(_ball_sqrt(residual_fr(A, B, C, sol.X, sol.Y)))
+        power = 1 if consistent and member != "rankdef-01" else 2
+        out.append(_vector("axyb", f"axyb-{member}", member, "axyb",
+                           f"AX - YB = C, minimal F^R-norm (least-squares if inconsistent) solution; {text}",
+                           {"A": _dq(A), "B": _dq(B), "C": _dq(C)}, outputs,
+                           _tolerance(64 * 8, cond, power, _scale(*outputs.values(), _dq(C)),
+                                      "cond of [U V] (Theorem 3.5, corrected N); cond**2 for least squares"
+                                      " and rank-deficient systems"),
+                           {"consistent": bool(consistent), "rank": int(EXACT.rank(EXACT.asarray(M))),
+                            "system_shape": list(M.shape), "residual_FR_squared": frac_str(sol.residual)}))
+    return out
+
+
+def _family_axyb_hermitian(rng) -> list[dict]:
+    from .axyb import coefficient_matrix, hermitian_projector, residual_fr, solve_axyb_hermitian
+
+    out = []
+    cases = [("well-01", "well-conditioned, consistent", _rand(rng, 2, 2), _rand(rng, 2, 2), True),
+             ("ill-01", "ill-conditioned: A = F G + 1e-3 E and B likewise, consistent",
+              _lowrank(rng, 2, 2, 1) + _rand(rng, 2, 2, bound=1).scale(_small(3)),
+              _lowrank(rng, 2, 2, 1) + _rand(rng, 2, 2, bound=1).scale(_small(3)), True),
+             ("rankdef-01", "rank-deficient A and B, consistent", _lowrank(rng, 2, 2, 1), _lowrank(rng, 2, 2, 1), True),
+             ("inconsistent-01", "random C: inconsistent, least-squares Hermitian answer", _rand(rng, 2, 2),
+              _rand(rng, 2, 2), False)]
+    P = hermitian_projector(2, EXACT)
+    zero = EXACT.zeros(P.shape)
+    PP = np.block([[P, zero], [zero, P]])
+    for member, text, A, B, consistent in cases:
+        C = A @ _hermitian(rng, 2) - _hermitian(rng, 2) @ B if consistent else _rand(rng, 2, 2)
+        sol = solve_axyb_hermitian(A, B, C)
+        if sol.consistent != consistent:                      # pragma: no cover
+            raise ArithmeticError(f"axyb-hermitian {member}: consistency is not as built")
+        MP = EXACT.matmul(coefficient_matrix(A, B), PP)
+        cond = condition_number(MP)
+        outputs = {"X": _dq(sol.X), "Y": _dq(sol.Y)}
+        if not consistent:
+            outputs["residual_FR"] = encode_ball(_ball_sqrt(residual_fr(A, B, C, sol.X, sol.Y)))
+        out.append(_vector("axyb-hermitian", f"axyb-hermitian-{member}", member, "axyb-hermitian",
+                           f"AX - YB = C with X, Y Hermitian, minimal F^R-norm (corrected Theorem 3.6); {text}",
+                           {"A": _dq(A), "B": _dq(B), "C": _dq(C)}, outputs,
+                           _tolerance(64 * 8, cond, 1 if consistent and "rankdef" not in member else 2, _scale(*outputs.values(), _dq(C)),
+                                      "cond of [U V] P (P the projector onto Hermitian pairs)"),
+                           {"consistent": bool(consistent)}))
+    return out
+
+
+def _dqsys_system(A, B, C, D, x_shape):
+    from .dqsys import system_matrix
+
+    M = system_matrix(A, C, x_shape)
+    blocks = [m.psi_c().reshape(-1, 1) for m in (B, D) if m is not None]
+    return M, np.vstack(blocks)
+
+
+def _family_dqsys(rng) -> list[dict]:
+    from .dqsys_solve import solve_dqsys
+
+    out = []
+    X0, X1 = _rand(rng, 2, 2), _rand(rng, 2, 2)
+    A, C = _rand(rng, 2, 2), _rand(rng, 2, 2)
+    Ar = _lowrank(rng, 2, 2, 1)
+    Cw = _rand(rng, 2, 2)
+    Ai = _lowrank(rng, 2, 2, 1) + _rand(rng, 2, 2, bound=1).scale(_small(3))
+    cases = [("system-01", "AX = B, XC = D, consistent", A, A @ X0, C, X0 @ C, True),
+             ("onesided-ax-ill-01", "AX = B only, A = F G + 1e-3 E (nearly rank 1), consistent",
+              Ai, Ai @ X0, None, None, True),
+             ("onesided-ax-rankdef-01", "AX = B only, A rank 1: many solutions, minimal norm", Ar, Ar @ X0, None, None, True),
+             ("onesided-xc-01", "XC = D only, well-conditioned", None, None, Cw, X1 @ Cw, True),
+             ("inconsistent-01", "AX = B, XC = D with B = A X0, D = X1 C: inconsistent, least squares",
+              Ar, Ar @ X0, C, X1 @ C, False)]
+    for member, text, A_, B_, C_, D_, consistent in cases:
+        sol = solve_dqsys(A_, B_, C_, D_)
+        if sol.consistent != consistent:                      # pragma: no cover
+            raise ArithmeticError(f"dqsys {member}: consistency is not as built")
+        M, b = _dqsys_system(A_, B_, C_, D_, (2, 2))
+        x = EXACT.matmul(EXACT.pinv(M), b)
+        X = DQMatrix(np.asarray(x).reshape(8, 2, 2), EXACT)
+        if consistent and not (sol.solution_set_dimension > 0 or X.exactly_equals(sol.X)):  # pragma: no cover
+            raise ArithmeticError(f"dqsys {member}: the unique solution disagrees with solve_dqsys")
+        inputs = {k: _dq(v) for k, v in (("A", A_), ("B", B_), ("C", C_), ("D", D_)) if v is not None}
+        outputs = {"X": _dq(X)}
+        out.append(_vector("dqsys", f"dqsys-{member}", member, "dqsys",
+                           f"{' , '.join(sol.equations)}: minimal F^R-norm (least-squares) solution X; {text}",
+                           inputs, outputs,
+                           _tolerance(64 * 8, condition_number(M), 1 if consistent and "rankdef" not in member else 2,
+                                      _scale(outputs["X"], *inputs.values()), "cond of the real system matrix of X -> (AX, XC)"),
+                           {"consistent": bool(consistent), "certificate": {k: int(v) for k, v in sol.certificate.items()},
+                            "solution_set_dimension": int(sol.solution_set_dimension)}))
+    return out
+
+
+def _family_products(rng) -> list[dict]:
+    out = []
+    for member, (m, n, p), cls in (("dq-square-01", (2, 2, 2), DQMatrix), ("dq-rect-01", (2, 3, 1), DQMatrix),
+                                   ("q-rect-01", (3, 2, 2), QMatrix)):
+        X, Z = _rand(rng, m, n, cls), _rand(rng, n, p, cls)
+        outputs = {"XZ": _dq(X @ Z), "XH": _dq(X.H)}
+        if cls is DQMatrix:
+            outputs["psi_X"] = encode_exact("real", X.psi())
+            outputs["psi_c_X"] = encode_exact("real", X.psi_c())
+            what = "dual quaternion product XZ, X^H, psi(X) (Definition 2.1) and psi^c(X)"
+        else:
+            outputs["R_X"] = encode_exact("real", X.real_representation())
+            what = "quaternion product XZ, X^H and the real representation R(X) (psi's quaternion block)"
+        scale = n * float(np.max(np.abs(reference_array(_dq(X))))) * float(np.max(np.abs(reference_array(_dq(Z)))))
+        out.append(_vector("products", f"products-{member}", member, "products", what,
+                           {"X": _dq(X), "Z": _dq(Z)}, outputs,
+                           _tolerance(16, 1.0, 1, max(scale, 1.0), "products of exact integers: cond = 1, "
+                                      "scale = n max|X| max|Z|")))
+    return out
+
+
+def _family_qrank(rng) -> list[dict]:
+    from .qlinalg import quaternion_pinv, quaternion_rank
+
+    out = []
+    cases = [("well-01", "square, well-conditioned", _rand(rng, 2, 2, QMatrix)),
+             ("fullrank-rect-01", "2 x 3, full row rank", _rand(rng, 2, 3, QMatrix)),
+             ("rankdef-01", "3 x 3 of rank 2 (F G)", _lowrank(rng, 3, 3, 2, QMatrix)),
+             ("ill-01", "3 x 3 nearly rank 2: F G + 1e-3 E", _lowrank(rng, 3, 3, 2, QMatrix)
+              + _rand(rng, 3, 3, QMatrix, 1).scale(_small(3)))]
+    for member, text, A in cases:
+        rank = quaternion_rank(A)
+        P = quaternion_pinv(A)
+        cond = condition_number(A.real_representation())
+        outputs = {"rank": encode_int(rank), "pinv": _dq(P)}
+        out.append(_vector("qrank-pinv", f"qrank-pinv-{member}", member, "qrank-pinv",
+                           f"quaternion rank and Moore-Penrose inverse A^+; {text}", {"A": _dq(A)}, outputs,
+                           _tolerance(64, cond, 2 if "rankdef" in member else 1, _scale(outputs["pinv"]),
+                                      "cond of R(A) (= cond of A), squared when A is rank-deficient; "
+                                      "rank must be equal"),
+                           {"rank": int(rank)}))
+    return out
+
+
+def _family_dqeig(rng) -> list[dict]:
+    from .dqeig import exact_hermitian_instance
+
+    out = []
+    for member, n, mult, std in (("distinct-01", 3, (1, 1, 1), None), ("repeated-01", 3, (2, 1), None),
+                                 ("n2-01", 2, (1, 1), None),
+                                 ("close-01", 3, (1, 1, 1), (Fraction(101, 100), Fraction(1), Fraction(-1)))):
+        A, expected = exact_hermitian_instance(rng, n, mult, standard_values=std)
+        values = np.empty((2, n), dtype=object)
+        for c, v in enumerate(expected):
+            values[0, c], values[1, c] = to_fraction(v.std), to_fraction(v.dual)
+        std = sorted({to_fraction(v.std) for v in expected})
+        gap = min((b - a for a, b in zip(std, std[1:])), default=Fraction(1))
+        norm = float(np.max(np.abs(reference_array(_dq(A)))))
+        cond = 1.0 + n * norm / float(gap)
+        outputs = {"eigenvalues": encode_exact("real", values)}
+        out.append(_vector("dq-eig", f"dq-eig-{member}", member, "dq-eig",
+                           f"eigenvalues lambda + lambda_d eps of a dual quaternion Hermitian {n} x {n} matrix "
+                           f"(paper sdqo, Theorem 2.1), multiplicities {list(mult)}; row 0 standard parts, "
+                           "row 1 dual parts, descending in the total order"
+                           + ("; ill-conditioned: standard eigenvalues 1.01 and 1 are close" if std else ""),
+                           {"A": _dq(A)}, outputs,
+                           _tolerance(1024, cond, 2, max(1.0, norm), "cond = 1 + n max|A| / (smallest gap "
+                                      "between distinct standard eigenvalues); dual parts are first-order sensitive"),
+                           {"multiplicities": list(mult)}))
+    return out
+
+
+# rational unit quaternions (norm 5, 9 or 25 in the squared sense) with 2^a 5^b denominators
+_UNIT_QUATS = [(1, 2, 2, 4), (2, 4, 1, 2), (4, 2, 2, 1), (2, 1, 4, 2), (4, 0, 3, 0), (3, 0, 0, 4), (0, 3, 4, 0)]
+
+
+def _rot(q) -> list[list[Fraction]]:
+    w, x, y, z = (Fraction(v, 5) for v in q)
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+
+
+def _pose(q, t) -> np.ndarray:
+    T = np.empty((4, 4), dtype=object)
+    R = _rot(q)
+    for i in range(3):
+        for j in range(3):
+            T[i, j] = R[i][j]
+        T[i, 3] = Fraction(t[i])
+    T[3, :] = [Fraction(0), Fraction(0), Fraction(0), Fraction(1)]
+    return T
+
+
+def _inv_pose(T: np.ndarray) -> np.ndarray:
+    R, t = T[:3, :3], T[:3, 3]
+    out = np.empty((4, 4), dtype=object)
+    out[:3, :3] = R.T
+    out[:3, 3] = -(R.T @ t)
+    out[3, :] = [Fraction(0), Fraction(0), Fraction(0), Fraction(1)]
+    return out
+
+
+def _family_handeye(rng) -> list[dict]:
+    out = []
+    tvals = lambda: [Fraction(int(v), 100) for v in rng.integers(-200, 201, size=3)]  # noqa: E731
+    X = _pose((4, 2, 2, 1), [Fraction(1, 10), Fraction(-1, 4), Fraction(3, 5)])
+    for member, idx in (("axxb-01", (0, 1, 2)), ("axxb-02", (1, 2, 3, 5))):
+        Bs = [_pose(_UNIT_QUATS[i], tvals()) for i in idx]
+        As = [X @ B @ _inv_pose(X) for B in Bs]
+        inputs = {"A": encode_exact("real", np.stack(As)), "B": encode_exact("real", np.stack(Bs))}
+        outputs = {"X": encode_exact("real", X)}
+        out.append(_vector("handeye", f"handeye-{member}", member, "handeye-axxb",
+                           f"hand-eye AX = XB from {len(idx)} noise-free motions (A_i = X B_i X^-1), X known; "
+                           "4 x 4 homogeneous transforms, rationals with exact decimals", inputs, outputs,
+                           _tolerance(1e4, 1.0, 1, _scale(outputs["X"]), "noise-free exact data: cond = 1, "
+                                      "c covers the two-stage eigen/least-squares solver")))
+    Y = _pose((2, 1, 4, 2), [Fraction(-1, 2), Fraction(3, 4), Fraction(1, 5)])
+    Bs = [_pose(_UNIT_QUATS[i], tvals()) for i in (0, 2, 4, 6)]
+    As = [Y @ B @ _inv_pose(X) for B in Bs]
+    inputs = {"A": encode_exact("real", np.stack(As)), "B": encode_exact("real", np.stack(Bs))}
+    outputs = {"X": encode_exact("real", X), "Y": encode_exact("real", Y)}
+    out.append(_vector("handeye", "handeye-axyb-01", "axyb-01", "handeye-axyb",
+                       "robot-world/hand-eye AX = YB from 4 noise-free poses (A_i = Y B_i X^-1), X and Y known",
+                       inputs, outputs, _tolerance(1e4, 1.0, 1, _scale(*outputs.values()), "noise-free exact data: cond = 1")))
+    return out
+
+
+_BUILDERS: dict[str, Callable] = {
+    "axyb": _family_axyb, "axyb-hermitian": _family_axyb_hermitian, "dqsys": _family_dqsys,
+    "products": _family_products, "qrank-pinv": _family_qrank, "dq-eig": _family_dqeig, "handeye": _family_handeye,
+}
+
+
+def build_family(family: str, seed: int = 0) -> list[dict]:
+    """The vectors of one family, deterministic in ``seed``."""
+    if family not in _BUILDERS:
+        raise ValueError(f"unknown family {family!r}; families: {', '.join(FAMILIES)}")
+    rng = np.random.default_rng([int(seed), FAMILIES.index(family)])
+    return _BUILDERS[family](rng)
+
+
+def build_corpus(families=FAMILIES, seed: int = 0) -> list[dict]:
+    return [v for f in families for v in build_family(f, seed)]
+
+
+# --- our float64 implementation as a candidate ------------------------------------------------------
+def _float_dq(value: dict):
+    cls = DQMatrix if value["type"] == "dq" else QMatrix
+    return cls(reference_array(value), FLOAT64)
+
+
+def float64_answers(vector: dict) -> dict[str, np.ndarray]:
+    """This project's float64 solvers on one vector: output name -> canonical float64 array."""
+    op, inp = vector["operation"], vector["inputs"]
+    if op in ("axyb", "axyb-hermitian"):
+        from .axyb import residual_fr, solve_axyb, solve_axyb_hermitian
+
+        A, B, C = (_float_dq(inp[k]) for k in "ABC")
+        sol = (solve_axyb if op == "axyb" else solve_axyb_hermitian)(A, B, C)
+        out = {"X": np.asarray(sol.X.data, float), "Y": np.asarray(sol.Y.data, float)}
+        if "residual_FR" in vector["outputs"]:
+            out["residual_FR"] = np.asarray(float(residual_fr(A, B, C, sol.X, sol.Y)))
+        return out
+    if op == "dqsys":
+        from .dqsys import system_matrix
+
+        mats = {k: _float_dq(v) for k, v in inp.items()}
+        A, C = mats.get("A"), mats.get("C")
+        n = A.shape[1] if A is not None else mats["D"].shape[0]
+        k = mats["B"].shape[1] if A is not None else C.shape[0]
+        M = np.asarray(system_matrix(A, C, (n, k)), float)
+        b = np.vstack([mats[key].psi_c().reshape(-1, 1) for key in ("B", "D") if key in mats])
+        x = FLOAT64.min_norm_solve(M, np.asarray(b, float))
+        return {"X": np.asarray(x, float).reshape(8, n, k)}
+    if op == "products":
+        X, Z = _float_dq(inp["X"]), _float_dq(inp["Z"])
+        out = {"XZ": np.asarray((X @ Z).data, float), "XH": np.asarray(X.H.data, float)}
+        if isinstance(X, DQMatrix):
+            out["psi_X"] = np.asarray(X.psi(), float)
+            out["psi_c_X"] = np.asarray(X.psi_c(), float)
+        else:
+            out["R_X"] = np.asarray(X.real_representation(), float)
+        return out
+    if op == "qrank-pinv":
+        from .qlinalg import quaternion_pinv, quaternion_rank
+
+        A = _float_dq(inp["A"])
+        return {"rank": np.asarray(quaternion_rank(A)), "pinv": np.asarray(quaternion_pinv(A).data, float)}
+    if op == "dq-eig":
+        from .dqeig import hermitian_eig
+
+        eig = hermitian_eig(_float_dq(inp["A"]), FLOAT64)
+        return {"eigenvalues": np.array([[float(v.std) for v in eig.values], [float(v.dual) for v in eig.values]])}
+    if op in ("handeye-axxb", "handeye-axyb"):
+        from . import handeye
+
+        As, Bs = list(reference_array(inp["A"])), list(reference_array(inp["B"]))
+        if op == "handeye-axxb":
+            return {"X": np.asarray(handeye.solve_axxb(As, Bs).X, float)}
+        res = handeye.solve_axyb(As, Bs)
+        return {"X": np.asarray(res.X, float), "Y": np.asarray(res.Y, float)}
+    raise ValueError(f"unknown operation {op!r}")
+
+
+def transposed_psi(X: np.ndarray) -> np.ndarray:
+    """psi built with the *transposed* block pattern (a deliberate convention error, for tests)."""
+    comps = X.shape[0]
+    m, n = X.shape[1:]
+
+    def block(parts):
+        out = np.zeros((4 * m, 4 * n))
+        for r, row in enumerate(PSI_PRINTED_PATTERN):
+            for s, (sign, c) in enumerate(row):
+                out[s * m:(s + 1) * m, r * n:(r + 1) * n] = sign * parts[c]
+        return out
+
+    if comps == 4:
+        return block(X)
+    out = np.zeros((8 * m, 8 * n))
+    out[:4 * m, :4 * n] = block(X[:4])
+    out[4 * m:, :4 * n] = block(X[4:])
+    out[4 * m:, 4 * n:] = block(X[:4])
+    return out
+
+
+# --- grading -----------------------------------------------------------------------------------------
+def grade_vector(vector: dict, answers: dict[str, np.ndarray]) -> dict:
+    """Grade canonical float64 arrays ``answers`` (output name -> array) against ``vector``.
+
+    Returns ``{"passed", "outputs": {name: {"error", "tolerance", "passed"}}, "worst"}``; a missing
+    output fails.
+    """
+    tol = vector["tolerance"]
+    base = float(tol["c"]) * float(tol["cond"]) ** int(tol["cond_power"]) * float(tol["unit_roundoff"]) * float(tol["scale"])
+    result = {}
+    for name, spec in vector["outputs"].items():
+        if name not in answers:
+            result[name] = {"error": math.inf, "tolerance": base, "passed": False, "missing": True}
+            continue
+        cand = np.asarray(answers[name], dtype=float)
+        if spec["type"] == "int":
+            ok = cand.size == 1 and float(cand.reshape(-1)[0]) == float(int(spec["exact"]))
+            err = 0.0 if ok else math.inf
+            result[name] = {"error": err, "tolerance": 0.0, "passed": ok}
+            continue
+        ref = reference_array(spec)
+        if cand.shape != ref.shape:
+            result[name] = {"error": math.inf, "tolerance": base, "passed": False, "shape": list(cand.shape)}
+            continue
+        err = float(np.max(np.abs(cand - ref))) if ref.size else 0.0
+        limit = base + float(spec["bound"])
+        result[name] = {"error": err, "tolerance": limit, "passed": bool(err <= limit)}
+    return {"passed": all(r["passed"] for r in result.values()), "outputs": result}
+
+
+# --- JSON Schema of a vector file ----------------------------------------------------------------
+VECTOR_SCHEMA: dict = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "$id": "https://dqverify.invalid/schemas/dqverify.vectors-1.schema.json",
+    "title": "dqverify.vectors/1 test vector",
+    "type": "object",
+    "required": ["schema", "id", "family", "member", "operation", "description", "components", "digits",
+                 "inputs", "outputs", "tolerance"],
+    "properties": {
+        "schema": {"const": SCHEMA_ID},
+        "id": {"type": "string", "pattern": "^[a-z0-9][a-z0-9-]*$"},
+        "family": {"enum": list(FAMILIES)},
+        "member": {"type": "string"},
+        "operation": {"enum": ["axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig",
+                               "handeye-axxb", "handeye-axyb"]},
+        "description": {"type": "string"},
+        "components": {"const": COMPONENTS},
+        "digits": {"const": DIGITS},
+        "inputs": {"type": "object", "minProperties": 1, "additionalProperties": {"$ref": "#/$defs/value"}},
+        "outputs": {"type": "object", "minProperties": 1, "additionalProperties": {"$ref": "#/$defs/value"}},
+        "tolerance": {
+            "type": "object",
+            "required": ["policy", "error", "c", "cond", "cond_power", "unit_roundoff", "scale", "absolute"],
+            "properties": {
+                "policy": {"type": "string"}, "error": {"type": "string"}, "note": {"type": "string"},
+                "c": {"type": "number", "exclusiveMinimum": 0}, "cond": {"type": "number", "minimum": 1},
+                "cond_power": {"type": "integer", "minimum": 0}, "unit_roundoff": {"const": UNIT_ROUNDOFF},
+                "scale": {"type": "number", "exclusiveMinimum": 0}, "absolute": {"type": "number", "minimum": 0},
+            },
+        },
+        "details": {"type": "object"},
+    },
+    "$defs": {
+        "rational": {"type": "string", "pattern": "^-?[0-9]+(/[1-9][0-9]*)?$"},
+        "decimal": {"type": "string", "pattern": "^-?[0-9]+(\\.[0-9]+)?([eE][-+]?[0-9]+)?$"},
+        "rationals": {"anyOf": [{"$ref": "#/$defs/rational"},
+                                {"type": "array", "items": {"$ref": "#/$defs/rationals"}}]},
+        "decimals": {"anyOf": [{"$ref": "#/$defs/decimal"},
+                               {"type": "array", "items": {"$ref": "#/$defs/decimals"}}]},
+        "value": {
+            "type": "object",
+            "required": ["type", "shape", "exact", "decimal", "bound"],
+            "properties": {
+                "type": {"enum": ["dq", "q", "real", "int"]},
+                "shape": {"type": "array", "items": {"type": "integer", "minimum": 0}},
+                "exact": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/rationals"}]},
+                "decimal": {"$ref": "#/$defs/decimals"},
+                "bound": {"type": "number", "minimum": 0},
+                "bound_basis": {"type": "string"},
+            },
+            "allOf": [
+                {"if": {"properties": {"type": {"const": "dq"}}},
+                 "then": {"properties": {"shape": {"minItems": 2, "maxItems": 2}}}},
+                {"if": {"properties": {"type": {"const": "q"}}},
+                 "then": {"properties": {"shape": {"minItems": 2, "maxItems": 2}}}},
+            ],
+        },
+    },
+}
