@@ -323,12 +323,9 @@ def real_solution_set_dimension(matrix: np.ndarray) -> int:
     return matrix.shape[1] - EXACT.rank(matrix)
 
 
-def image_dimension(formula: Callable[..., DQMatrix], shapes: list[tuple[int, int]], tier=EXACT) -> int:
-    """Real dimension of the image of an affine formula in quaternion parameters of the given shapes:
-    the rank of the images of unit parameters minus the image of zero."""
+def _unit_parameters(shapes: list[tuple[int, int]], tier):
+    """Every parameter list with one real component of one quaternion parameter set to 1."""
     zeros = [QMatrix.zeros(*shape, tier) for shape in shapes]
-    base = formula(*zeros).psi_c().reshape(-1, 1)
-    columns = []
     for index, shape in enumerate(shapes):
         for comp in range(4):
             for i in range(shape[0]):
@@ -337,7 +334,14 @@ def image_dimension(formula: Callable[..., DQMatrix], shapes: list[tuple[int, in
                     data[comp, i, j] = tier.scalar(1)
                     params = list(zeros)
                     params[index] = QMatrix(data, tier)
-                    columns.append(formula(*params).psi_c().reshape(-1, 1) - base)
+                    yield params
+
+
+def image_dimension(formula: Callable[..., DQMatrix], shapes: list[tuple[int, int]], tier=EXACT) -> int:
+    """Real dimension of the image of an affine formula in quaternion parameters of the given shapes:
+    the rank of the images of unit parameters minus the image of zero."""
+    base = formula(*[QMatrix.zeros(*shape, tier) for shape in shapes]).psi_c().reshape(-1, 1)
+    columns = [formula(*params).psi_c().reshape(-1, 1) - base for params in _unit_parameters(shapes, tier)]
     if not columns:
         return 0
     return EXACT.rank(np.hstack(columns))
@@ -346,18 +350,7 @@ def image_dimension(formula: Callable[..., DQMatrix], shapes: list[tuple[int, in
 def quaternion_map_matrix(shapes: list[tuple[int, int]], apply: Callable[..., list[QMatrix]], tier=EXACT) -> np.ndarray:
     """Real matrix of a linear map of several quaternion unknowns (columns: units of each unknown in
     component order), the outputs stacked as real columns."""
-    zeros = [QMatrix.zeros(*shape, tier) for shape in shapes]
-    columns = []
-    for index, shape in enumerate(shapes):
-        for comp in range(4):
-            for i in range(shape[0]):
-                for j in range(shape[1]):
-                    data = tier.zeros((4, *shape))
-                    data[comp, i, j] = tier.scalar(1)
-                    params = list(zeros)
-                    params[index] = QMatrix(data, tier)
-                    columns.append(np.vstack([out.real_column().reshape(-1, 1) for out in apply(*params)]))
-    return np.hstack(columns)
+    return np.hstack([stacked(apply(*params)) for params in _unit_parameters(shapes, tier)])
 
 
 def stacked(outputs: list[QMatrix]) -> np.ndarray:

@@ -19,15 +19,14 @@ import argparse
 import hashlib
 import io
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any, Sequence, TextIO
 
 import numpy as np
 
 from .errors import UsageError
+from .files import write_bytes_atomic, write_text_atomic
 
 __all__ = ["add_oracle_parser", "run_oracle", "export_corpus", "load_corpus", "solve_corpus",
            "verify_candidate", "write_bytes_atomic", "main", "SCHEMA_FILE", "CANDIDATE_SCHEMA"]
@@ -38,24 +37,8 @@ EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
 
 
 # --- files -------------------------------------------------------------------------------------------
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path``, then rename it into place."""
-    path = Path(path)
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(temporary, path)
-    except BaseException:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        raise
-
-
 def _write_text(path: Path, text: str) -> None:
-    write_bytes_atomic(path, text.encode("utf-8"))
+    write_text_atomic(path, text)
 
 
 def _dumps(document: Any) -> str:

@@ -24,6 +24,8 @@ from urllib.parse import quote
 from jinja2 import Environment, FileSystemLoader, StrictUndefined, select_autoescape
 from markupsafe import Markup
 
+from proofs.files import write_bytes_atomic
+
 from .mathml import statement_html, statement_tex, tex_escape
 from .model import build_view, pretty_lines
 from .plots import VERDICT_COLORS, figures
@@ -190,21 +192,6 @@ def compile_pdf(tex: str, figs: list[dict], *, figure_dir: str = FIGURE_DIR, tim
         return pdf.read_bytes()
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        raise
-
-
 def write_report(document: dict, out: str | Path, formats=FORMATS, *,
                  bench_file: str | Path | None = None) -> dict[str, Path]:
     """Write ``out/report.{html,tex,pdf}`` (those in ``formats``) and the figures of the .tex in
@@ -229,6 +216,6 @@ def write_report(document: dict, out: str | Path, formats=FORMATS, *,
     for name, data in pending.items():
         target = out / name
         target.parent.mkdir(parents=True, exist_ok=True)
-        _write_atomic(target, data)
+        write_bytes_atomic(target, data)
         written[name] = target
     return written
