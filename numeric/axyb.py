@@ -210,7 +210,8 @@ def exact_certificate(matrix: np.ndarray, rhs: np.ndarray) -> dict:
     exact_matrix = EXACT.asarray(matrix)
     exact_rhs = EXACT.asarray(rhs)
     rank = EXACT.rank(exact_matrix)
-    augmented = EXACT.rank(np.hstack([exact_matrix, exact_rhs]))
+    # full row rank leaves no room for the right-hand side to raise the rank
+    augmented = rank if rank == exact_matrix.shape[0] else EXACT.rank(np.hstack([exact_matrix, exact_rhs]))
     return {"rank": rank, "rank_augmented": augmented, "consistent": rank == augmented,
             "shape": list(exact_matrix.shape)}
 

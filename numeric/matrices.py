@@ -44,6 +44,8 @@ def _quaternion_matmul(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.nd
     """Product of two (4, m, n) and (4, n, p) component arrays, from QUATERNION_TABLE."""
     if left.shape[2] != right.shape[1]:
         raise ValueError(f"cannot multiply {left.shape[1]}x{left.shape[2]} by {right.shape[1]}x{right.shape[2]}")
+    if tier.name == "exact" and left.shape[1] * left.shape[2] * right.shape[2] >= _FLINT_PRODUCT_SIZE:
+        return _quaternion_matmul_flint(tier, left, right)
     out = tier.zeros((4, left.shape[1], right.shape[2]))
     with tier.context():
         for a in range(4):
@@ -52,6 +54,24 @@ def _quaternion_matmul(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.nd
                 term = left[a] @ right[b]
                 out[c] = out[c] + term if sign > 0 else out[c] - term
     return out
+
+
+#: From m * n * p this large on, exact quaternion products run in flint (big rationals are slow
+#: as numpy objects; the table still drives the product).
+_FLINT_PRODUCT_SIZE = 64
+
+
+def _quaternion_matmul_flint(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    lefts = [tier.to_flint(left[a]) for a in range(4)]
+    rights = [tier.to_flint(right[b]) for b in range(4)]
+    sums: list = [None] * 4
+    for a in range(4):
+        for b in range(4):
+            sign, c = QUATERNION_TABLE[a][b]
+            term = lefts[a] * rights[b]
+            term = term if sign > 0 else -term
+            sums[c] = term if sums[c] is None else sums[c] + term
+    return np.stack([tier.from_flint(total) for total in sums])
 
 
 def _real_block(tier: Tier, parts: Sequence[np.ndarray]) -> np.ndarray:

@@ -275,6 +275,24 @@ class MpTier(Tier):
         return out
 
 
+#: A word-size prime for the modular rank shortcut of :meth:`ExactTier.rank`.
+_RANK_PRIME = 2 ** 61 - 1
+
+
+def _solve_rational(gram: flint.fmpz_mat, rhs: flint.fmpq_mat) -> flint.fmpq_mat:
+    """``gram^-1 rhs`` for an integer ``gram`` (flint's multimodular solver; raises
+    ZeroDivisionError when ``gram`` is singular)."""
+    scale = flint.fmpz(1)
+    for i in range(rhs.nrows()):
+        for j in range(rhs.ncols()):
+            q = rhs[i, j].q
+            if q != 1:
+                scale = scale * q // scale.gcd(q)
+    integer_rhs = flint.fmpz_mat(rhs.nrows(), rhs.ncols(),
+                                 [rhs[i, j].p * (scale // rhs[i, j].q) for i in range(rhs.nrows()) for j in range(rhs.ncols())])
+    return gram.solve(integer_rhs) * flint.fmpq(1, scale)
+
+
 def _flint_rows(matrix: np.ndarray) -> list[list[Any]]:
     return [[value for value in row] for row in matrix]
 
@@ -285,6 +303,11 @@ class ExactTier(Tier):
     name = "exact"
     is_exact = True
     certified = True
+
+    def asarray(self, rows: Any) -> np.ndarray:
+        source = np.asarray(rows, dtype=object)
+        scalar = self.scalar
+        return np.array([scalar(v) for v in source.ravel().tolist()], dtype=object).reshape(source.shape)
 
     def scalar(self, value: Any) -> flint.fmpq:
         if isinstance(value, flint.fmpq):
@@ -303,10 +326,66 @@ class ExactTier(Tier):
                 out[i, j] = matrix[i, j]
         return out
 
+    def to_integer(self, matrix: np.ndarray) -> tuple[flint.fmpz_mat, flint.fmpz]:
+        """``(Z, d)`` with ``matrix = Z / d``, ``Z`` an integer flint matrix (fraction-free work)."""
+        rows, cols = matrix.shape
+        flat = np.asarray(matrix, dtype=object).ravel()
+        nonzero = np.flatnonzero(flat != 0)               # structured systems are mostly zeros
+        values = [self.scalar(v) for v in flat[nonzero]]
+        d = flint.fmpz(1)
+        for q in {v.q for v in values}:
+            d = d * q // d.gcd(q)
+        entries = [0] * flat.size
+        for index, v in zip(nonzero.tolist(), values):
+            entries[index] = v.p * (d // v.q)
+        return flint.fmpz_mat(rows, cols, entries), d
+
     def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
+        """Exact rank over Q.  The rank modulo the prime ``2^61 - 1`` is a lower bound (a nonzero
+        minor mod p is nonzero over Z); when it is already ``min(rows, cols)`` it is the rank,
+        otherwise the fraction-free rank over Z decides."""
         if matrix.size == 0:
             return 0
-        return int(self.to_flint(matrix).rank())
+        integer, _ = self.to_integer(matrix)
+        modular = flint.nmod_mat(integer, _RANK_PRIME).rank()
+        if modular == min(matrix.shape):
+            return int(modular)
+        return int(integer.rank())
+
+    def min_norm_solve(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Exact ``matrix^+ rhs`` by fraction-free flint linear algebra (no pseudoinverse formed).
+
+        Full row rank: ``M^T (M M^T)^-1 b``; full column rank: ``(M^T M)^-1 M^T b``; otherwise
+        the full-rank factorization ``M = F G`` from the integer rref, ``G^+ F^+ b`` with
+        ``G^+ = G^T (G G^T)^-1`` and ``F^+ = (F^T F)^-1 F^T``.  ``pinv`` stays the independent
+        reference (tests compare the two).
+        """
+        rows, cols = matrix.shape
+        if matrix.size == 0:
+            return self.zeros((cols, rhs.shape[1]))
+        M, d = self.to_integer(matrix)                    # matrix = M / d, so matrix^+ = d M^+
+        b = self.to_flint(rhs)
+        z = None
+        try:
+            if rows <= cols:
+                z = flint.fmpq_mat(M.transpose()) * _solve_rational(M * M.transpose(), b)
+            else:
+                z = _solve_rational(M.transpose() * M, flint.fmpq_mat(M.transpose()) * b)
+        except ZeroDivisionError:                         # rank-deficient: factor exactly
+            reduced, den, rank = M.rref()
+            if rank == 0:
+                return self.zeros((cols, rhs.shape[1]))
+            pivots, col = [], 0
+            for row in range(rank):
+                while reduced[row, col] == 0:
+                    col += 1
+                pivots.append(col)
+            F = flint.fmpz_mat([[M[i, j] for j in pivots] for i in range(rows)])
+            G = flint.fmpz_mat([[reduced[i, j] for j in range(cols)] for i in range(rank)])
+            # M = F (G / den), so M^+ = den G^+ F^+
+            y = _solve_rational(F.transpose() * F, flint.fmpq_mat(F.transpose()) * b)
+            z = flint.fmpq_mat(G.transpose()) * _solve_rational(G * G.transpose(), y) * flint.fmpq(den)
+        return self.from_flint(z * flint.fmpq(d))
 
     def matmul(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
         if left.size * right.shape[-1] < 4096 or left.ndim != 2 or right.ndim != 2:

@@ -127,3 +127,32 @@ def test_psi_c_roundtrip():
     rng = np.random.default_rng(3)
     X = DQMatrix.random_integer(3, 2, rng)
     assert DQMatrix.from_psi_c(X.psi_c(), EXACT) == X
+
+
+# --- fast exact minimal-norm solve (fraction-free flint) against SymPy ------------------------
+
+def _exact_matrix(rng, rows, cols, rank=None, thirds=False):
+    from fractions import Fraction
+    if rank is None:
+        values = rng.integers(-3, 4, (rows, cols))
+    else:
+        values = rng.integers(-3, 4, (rows, rank)) @ rng.integers(-3, 4, (rank, cols))
+    values = values.astype(object)
+    return EXACT.asarray(values * Fraction(1, 3) if thirds else values)
+
+
+@pytest.mark.parametrize("rows, cols, rank, thirds", [
+    (3, 5, None, False), (5, 3, None, True), (4, 4, 2, False), (6, 4, 3, True),
+    (4, 7, 1, False), (3, 3, 0, False), (1, 1, None, True), (6, 6, 5, True)])
+def test_exact_min_norm_solve_matches_sympy_pinv(rows, cols, rank, thirds):
+    import sympy
+    from fractions import Fraction
+    rng = np.random.default_rng(rows * 100 + cols * 10 + (rank or 0))
+    M = _exact_matrix(rng, rows, cols, rank, thirds)
+    b = _exact_matrix(rng, rows, 2, None, not thirds)
+    z = EXACT.min_norm_solve(M, b)
+    Ms = sympy.Matrix(rows, cols, [sympy.Rational(str(v)) for v in M.flat])
+    bs = sympy.Matrix(rows, 2, [sympy.Rational(str(v)) for v in b.flat])
+    expected = Ms.pinv() * bs
+    assert [Fraction(str(v)) for v in z.flat] == [Fraction(str(v)) for v in expected]
+    assert EXACT.rank(M) == Ms.rank()
