@@ -43,7 +43,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-__all__ = ["add_solve_parser", "run_solve", "SOLUTION_SCHEMA", "UNKNOWN_LIMITS"]
+__all__ = ["add_solve_parser", "run_solve", "SOLUTION_SCHEMA", "UNKNOWN_LIMITS", "STRUCTURED_UNKNOWN_LIMITS"]
 
 SOLUTION_SCHEMA = "dqverify.solution/1"
 PROBLEMS = ("axyb", "axyb-hermitian", "dqsys", "dqsys-eta")
@@ -51,6 +51,15 @@ DQSYS_PROBLEMS = ("dqsys", "dqsys-eta")
 TIERS = ("exact", "ball", "mp", "float64")
 #: Refuse up front when the number of real unknowns 8n(p + m) exceeds the tier's limit.
 UNKNOWN_LIMITS = {"exact": 2000, "ball": 2000, "mp": 1200, "float64": 20000}
+#: The structured solver never forms [U V]: its limits are far larger (n = 256 square is 1,048,576).
+STRUCTURED_UNKNOWN_LIMITS = {"mp": 20000, "float64": 4_200_000}
+METHODS = ("auto", "structured", "dense")
+#: ``--method auto`` picks the structured solver from this many real unknowns 8n(p + m) on.
+#: Measured on the 2-core reference machine (float64, medians of 5): dense 1.7 ms vs structured
+#: 6.3 ms at n = 3 (144 unknowns), 15.6 ms vs 5.9 ms at n = 4 (256).  mp (50 digits): structured
+#: wins from n = 1 (0.02 s vs 0.07 s; 0.8 s vs 34 s at n = 3).  Hermitian (unpreconditioned
+#: LSQR): dense 0.48 s vs 0.65 s at n = 8, 4.9 s vs 3.9 s at n = 12, so from 8 * 12 * 24 on.
+AUTO_STRUCTURED_FROM = {"axyb": {"float64": 256, "mp": 0}, "axyb-hermitian": {"float64": 2304, "mp": 0}}
 #: float64 answers that keep fewer digits than this (against exact) carry a warning.
 WARN_DIGITS = 6
 #: Exponents this long make exact parsing of one number take seconds to forever (10**10**7).
@@ -131,6 +140,12 @@ def add_solve_parser(subparsers: Any) -> argparse.ArgumentParser:
                        help="write the solution JSON here (atomically) instead of stdout")
     solve.add_argument("--text", action="store_true",
                        help="also print X and Y in the papers' notation on stdout")
+    solve.add_argument("--method", choices=METHODS, default="auto",
+                       help="axyb problems in float64/mp: 'structured' never forms [U V] (quaternion SVD "
+                            "coordinates + LSQR, O(n^3) per step, for large n); 'dense' is the paper's "
+                            "pseudoinverse of [U V] (O(n^6)); 'auto' (default) picks structured from "
+                            "8n(p+m) >= 256 real unknowns in float64 (2304 for axyb-hermitian) and always in mp. "
+                            "Exact and ball tiers always solve densely with flint")
     solve.add_argument("--certify", action="store_true",
                        help="float64/mp: also compute the exact rank certificate (exact and ball always do)")
     return solve
@@ -274,12 +289,15 @@ def _ball_residual(A, B, C, X, Y):
 
 # --- solving -------------------------------------------------------------------------------------
 
-def _solve(problem: str, A, B, C, form: str):
+def _solve(problem: str, A, B, C, form: str, method: str = "dense"):
     from numeric.axyb import solve_axyb, solve_axyb_hermitian
+    from numeric.axyb_structured import solve_axyb_structured
 
     UsageError = _usage_error()
     solver = solve_axyb if problem == "axyb" else solve_axyb_hermitian
     try:
+        if method == "structured":
+            return solve_axyb_structured(A, B, C, hermitian=problem == "axyb-hermitian")
         return solver(A, B, C, form=form)
     except ValueError as error:
         raise UsageError(_one_line(error)) from None
@@ -323,10 +341,13 @@ def run_solve(args: argparse.Namespace) -> int:
     A, B, C = _read_input(args.input, args.problem)
     (m, n), (_, p) = A.shape, B.shape
     unknowns = 8 * n * (p + m)
-    limit = UNKNOWN_LIMITS[tier.name]
+    method = _method(args, tier, unknowns)
+    limit = (STRUCTURED_UNKNOWN_LIMITS if method == "structured" else UNKNOWN_LIMITS)[tier.name]
     if unknowns > limit:
-        raise UsageError(f"problem too large for the {tier.name} tier: A is {m}x{n}, B is {n}x{p}, so "
-                         f"8n(p+m) = {unknowns} real unknowns; the limit is {limit}")
+        hint = ("; --method structured goes further" if method == "dense" and tier.name in STRUCTURED_UNKNOWN_LIMITS
+                else "")
+        raise UsageError(f"problem too large for the {method} solver in the {tier.name} tier: A is {m}x{n}, "
+                         f"B is {n}x{p}, so 8n(p+m) = {unknowns} real unknowns; the limit is {limit}{hint}")
     exact_possible = unknowns <= UNKNOWN_LIMITS["exact"]
     if args.certify and not exact_possible:
         raise UsageError(f"--certify needs exact ranks, limited to {UNKNOWN_LIMITS['exact']} real unknowns; "
@@ -336,7 +357,7 @@ def run_solve(args: argparse.Namespace) -> int:
         solution = _solve(args.problem, A, B, C, args.form)
         reference = solution
     else:
-        solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form)
+        solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form, method)
         reference = _solve(args.problem, A, B, C, args.form) if exact_possible else None
 
     consistent, basis, certificate = solution.consistent, solution.consistency_basis, solution.certificate
@@ -358,6 +379,7 @@ def run_solve(args: argparse.Namespace) -> int:
         "consistent": bool(consistent),
         "consistency_basis": basis,
         "certificate": certificate,
+        "method": method,
         "X": _matrix_json(solution.X, tier.is_exact, decimals),
         "Y": _matrix_json(solution.Y, tier.is_exact, decimals),
     }
@@ -371,6 +393,10 @@ def run_solve(args: argparse.Namespace) -> int:
     if tier.name == "ball":
         document["residual_FR_radius"] = float(residual.rad())
     document["residual_kind"] = "squared (exact tier)" if tier.is_exact else "norm"
+    if method == "structured":
+        details = solution.details
+        document["solver"] = {key: details[key] for key in
+                              ("strategy", "iterations", "converged", "stop_reason", "tolerance", "history")}
     if tier.is_exact:
         document["agreement"] = {"reference": None, "note": "the exact tier is the reference"}
     elif reference is None:
@@ -397,9 +423,30 @@ def run_solve(args: argparse.Namespace) -> int:
     agree = (f"; agrees with exact to {min(agreement['digits_X'], agreement['digits_Y']):.1f} digits"
              if agreement.get("reference") == "exact" else "")
     where = f"; written to {args.output}" if args.output is not None else ""
+    if method == "structured":
+        details = solution.details
+        where = (f"; structured, {details['iterations']} LSQR iterations"
+                 f"{'' if details['converged'] else ' (NOT converged: ' + details['stop_reason'] + ')'}") + where
     print(f"dqverify solve {args.problem} ({args.form}, {tier.describe()}): {state} [{basis}]; {shown}{agree}{where}",
           file=sys.stderr)
     return 0
+
+
+def _method(args: argparse.Namespace, tier, unknowns: int) -> str:
+    """The solver ``--method`` asks for, resolved (auto) and checked against tier and form."""
+    UsageError = _usage_error()
+    method = getattr(args, "method", "auto") or "auto"
+    iterative = tier.name in ("float64", "mp")
+    if method == "structured":
+        if not iterative:
+            raise UsageError(f"--method structured is iterative (float64 or mp); the {tier.name} tier solves "
+                             f"exactly with flint: drop --method or use --tier float64/mp")
+        if args.form == "printed":
+            raise UsageError("--form printed evaluates the paper's dense formula; it needs --method dense")
+        return method
+    if method == "dense" or not iterative or args.form == "printed":
+        return "dense"
+    return "structured" if unknowns >= AUTO_STRUCTURED_FROM[args.problem][tier.name] else "dense"
 
 
 # --- dqsys: AX = B, XC = D (paper dqsys) -------------------------------------------------------
@@ -456,6 +503,8 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     if getattr(args, "form", None) is not None:
         raise UsageError(f"--form is only for the axyb problems; {args.problem} evaluates the paper's formula "
                          f"and reports whether it solves the system (formula_agrees)")
+    if getattr(args, "method", "auto") not in (None, "auto"):
+        raise UsageError(f"--method is only for the axyb problems; {args.problem} is solved exactly with flint")
     _check_output(args.output)
     A, B, C, D = _read_dqsys_input(args.input, args.problem)
     try:
@@ -497,6 +546,10 @@ def _run_dqsys(args: argparse.Namespace) -> int:
         sys.stdout.write(f"X = {format_dq_text(solution.X)}\n")
 
     where = f"; written to {args.output}" if args.output is not None else ""
+    if method == "structured":
+        details = solution.details
+        where = (f"; structured, {details['iterations']} LSQR iterations"
+                 f"{'' if details['converged'] else ' (NOT converged: ' + details['stop_reason'] + ')'}") + where
     cert = solution.certificate
     ranks = f"rank {cert['rank']} = rank [M | b] {cert['rank_augmented']}" if solution.consistent else \
         f"rank {cert['rank']} < rank [M | b] {cert['rank_augmented']}"

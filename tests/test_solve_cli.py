@@ -427,18 +427,68 @@ def test_cli_help_teaches():
         assert word in out.stdout
 
 
-@pytest.mark.parametrize("tier, size, certify, words", [
-    ("mp", 9, False, ["mp", "1296", "1200"]),                 # 8*9*(9+9) = 1296
-    ("ball", 12, False, ["ball", "2304", "2000"]),
-    ("float64", 36, False, ["float64", "20736", "20000"]),    # 8*36*72
-    ("float64", 12, True, ["--certify", "2304", "2000"]),
+@pytest.mark.parametrize("tier, size, certify, method, words", [
+    ("mp", 9, False, "dense", ["dense", "mp", "1296", "1200", "--method structured"]),   # 8*9*(9+9)
+    ("ball", 12, False, "auto", ["ball", "2304", "2000"]),
+    ("float64", 36, False, "dense", ["float64", "20736", "20000"]),    # 8*36*72
+    ("mp", 36, False, "auto", ["structured", "mp", "20736", "20000"]),
+    ("float64", 12, True, "auto", ["--certify", "2304", "2000"]),
 ])
-def test_size_limits_are_refused_up_front(tmp_path, tier, size, certify, words):
+def test_size_limits_are_refused_up_front(tmp_path, tier, size, certify, method, words):
     zero = [[[0] * 8 for _ in range(size)] for _ in range(size)]
     path = _write(tmp_path / "big.json", json.dumps({"schema": "dqverify.problem/1",
                                                      "matrices": {"A": zero, "B": zero, "C": zero}}))
-    argv = ["solve", "axyb", "--input", str(path), "--tier", tier] + (["--certify"] if certify else [])
+    argv = (["solve", "axyb", "--input", str(path), "--tier", tier, "--method", method]
+            + (["--certify"] if certify else []))
     with pytest.raises(cli.UsageError) as info:
         run_solve(_parser().parse_args(argv))
+    for word in words:
+        assert word in str(info.value)
+
+
+# --- --method: the structured solver behind the same command (issue #8) ----------------------------
+
+def _random_problem(tmp_path: Path, n: int, seed: int) -> Path:
+    rng = np.random.default_rng(seed)
+    matrices = {name: [[[str(round(float(v), 6)) for v in rng.standard_normal(8)] for _ in range(n)] for _ in range(n)]
+                for name in "ABC"}
+    return _write(tmp_path / f"random-{n}.json", json.dumps({"schema": "dqverify.problem/1", "matrices": matrices}))
+
+
+def _unknowns(document: dict) -> np.ndarray:
+    return np.array([[float(v) for v in entry] for M in (document["X"], document["Y"]) for row in M for entry in row])
+
+
+def test_structured_and_dense_methods_agree_and_auto_picks_by_size(tmp_path):
+    path = _random_problem(tmp_path, 4, seed=801)
+    dense, _, _ = solve_inprocess("axyb", "--input", path, "--tier", "float64", "--method", "dense")
+    structured, _, err = solve_inprocess("axyb", "--input", path, "--tier", "float64", "--method", "structured")
+    auto, _, _ = solve_inprocess("axyb", "--input", path, "--tier", "float64")
+    assert (dense["method"], structured["method"], auto["method"]) == ("dense", "structured", "structured")
+    difference = np.linalg.norm(_unknowns(structured) - _unknowns(dense)) / np.linalg.norm(_unknowns(dense))
+    assert difference <= 1e-10
+    assert structured["solver"]["converged"] and structured["solver"]["iterations"] == len(structured["solver"]["history"]) - 1
+    assert "LSQR iterations" in err
+    small, _, _ = solve_inprocess("axyb", "--input", _random_problem(tmp_path, 2, seed=802), "--tier", "float64")
+    assert small["method"] == "dense"
+
+
+def test_structured_method_solves_past_the_dense_limit(tmp_path):
+    """n = 36: 20736 real unknowns, over the dense float64 limit; no exact reference either."""
+    document, _, _ = solve_inprocess("axyb", "--input", _random_problem(tmp_path, 36, seed=803), "--tier", "float64")
+    assert document["method"] == "structured" and document["consistent"]
+    assert float(document["residual_FR"]) < 1e-8
+    assert document["agreement"]["reference"] is None
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["axyb", "--tier", "exact", "--method", "structured"], ["float64 or mp", "flint"]),
+    (["axyb", "--tier", "float64", "--method", "structured", "--form", "printed"], ["--method dense"]),
+    (["dqsys", "--method", "dense"], ["--method is only for the axyb problems"]),
+])
+def test_method_usage_errors(tmp_path, argv, words):
+    path = EX42 if argv[0] == "axyb" else ROOT / "examples" / "dqsys-ex4.1.txt"
+    with pytest.raises(cli.UsageError) as info:
+        run_solve(_parser().parse_args(["solve", argv[0], "--input", str(path), *argv[1:]]))
     for word in words:
         assert word in str(info.value)
