@@ -34,16 +34,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 
 from .axyb import AXYBSolution, _check_sizes, exact_certificate, coefficient_matrix, rhs_vector, residual_fr
-from .krylov import LSQRRun, lsqr, tier_eps, tier_sqrt
+from .krylov import lsqr, tier_eps
 from .conventions import QUATERNION_TABLE
 from .matrices import DQMatrix, QMatrix, _quaternion_matmul
 from .qsvd import quaternion_svd
-from .tiers import FLOAT64, Tier
+from .tiers import Tier
 
 __all__ = ["solve_axyb_structured", "StructuredProblem", "dual_adjoint_apply"]
 

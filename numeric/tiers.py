@@ -393,10 +393,10 @@ class ExactTier(Tier):
         return self.from_flint(self.to_flint(left) * self.to_flint(right))
 
     def pivot_columns(self, matrix: np.ndarray) -> list[int]:
-        """Pivot columns of the reduced row echelon form (exact)."""
+        """Pivot columns of the reduced row echelon form (exact, fraction-free over Z)."""
         if matrix.size == 0:
             return []
-        reduced, rank = self.to_flint(matrix).rref()
+        reduced, _, rank = self.to_integer(matrix)[0].rref()
         pivots = []
         col = 0
         for row in range(rank):
@@ -509,6 +509,20 @@ class BallTier(Tier):
             gt = g.transpose()
             result = gt * (g * gt).solve(gram_f.solve(ft))
             return self.from_flint(result)
+
+    def min_norm_solve(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Certified enclosure of ``matrix^+ rhs``.
+
+        Radius-0 input (exact midpoints): the exact rational solution from flint
+        (:meth:`ExactTier.min_norm_solve`), rounded outward into balls of this precision, so
+        every ball contains the true value (about ``prec * log10(2)`` digits).  Wider balls go
+        through the certified pseudoinverse :meth:`pinv`.
+        """
+        if self.is_exact_array(matrix) and self.is_exact_array(rhs):
+            exact = EXACT.min_norm_solve(EXACT.asarray(matrix), EXACT.asarray(rhs))
+            with self.context():
+                return np.array([flint.arb(v) for v in exact.ravel().tolist()], dtype=object).reshape(exact.shape)
+        return super().min_norm_solve(matrix, rhs, tol)
 
     def widen(self, array: np.ndarray, radius: Any) -> np.ndarray:
         """Each entry as a ball of the given extra radius (for input uncertainty)."""

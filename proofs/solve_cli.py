@@ -546,10 +546,6 @@ def _run_dqsys(args: argparse.Namespace) -> int:
         sys.stdout.write(f"X = {format_dq_text(solution.X)}\n")
 
     where = f"; written to {args.output}" if args.output is not None else ""
-    if method == "structured":
-        details = solution.details
-        where = (f"; structured, {details['iterations']} LSQR iterations"
-                 f"{'' if details['converged'] else ' (NOT converged: ' + details['stop_reason'] + ')'}") + where
     cert = solution.certificate
     ranks = f"rank {cert['rank']} = rank [M | b] {cert['rank_augmented']}" if solution.consistent else \
         f"rank {cert['rank']} < rank [M | b] {cert['rank_augmented']}"
