@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 OUT    := reports/build
 
-.PHONY: report test check venv clean bench-handeye system-deps
+.PHONY: report test check venv clean bench bench-handeye system-deps
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -33,6 +33,10 @@ report: $(STAMP) system-deps
 ## make test: the test suite (unit tests, doctests, registry lint, CLI, reports in Chromium and pdflatex)
 test: $(STAMP) system-deps
 	$(BIN)/python -m pytest -p no:cacheprovider
+
+## make bench: time the AX - YB = C solvers against their targets (bench/results.json, bench/axyb.png; see bench/README.md)
+bench: $(STAMP)
+	$(BIN)/python bench/axyb.py
 
 ## make bench-handeye: compare the hand-eye solvers with OpenCV (bench/handeye-results.json, bench/handeye.png)
 bench-handeye: $(STAMP)
