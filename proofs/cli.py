@@ -16,7 +16,7 @@ from .files import write_text_atomic
 from .junit import junit_xml
 from .model import CheckContext, Verdict
 from .registry import PAPERS, UnknownClaim, default_registry
-from .runner import DEFAULT_TIMEOUT, results_document, run_claims
+from .runner import DEFAULT_TIMEOUT, default_jobs, results_document, run_claims
 
 __all__ = ["main", "write_atomic", "UsageError"]
 
@@ -74,6 +74,16 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _jobs(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--jobs needs a whole number of claims at once, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--jobs must be at least 1, not {text!r}")
+    return value
+
+
 def write_atomic(path: Path, text: str) -> None:
     """Write ``text`` to a temporary file beside ``path``, then rename it into place."""
     path = Path(path)
@@ -106,6 +116,10 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     check.add_argument("--timeout", type=_seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
                        help="time budget per claim (default %(default)g); an overrun is INCONCLUSIVE; 0 disables")
+    check.add_argument("--jobs", type=_jobs, default=None, metavar="N",
+                       help="claims checked at once, each in its own forked child (default: the CPUs "
+                            "available, here %d); verdicts do not depend on it. Needs a --timeout > 0"
+                            % default_jobs())
     check.add_argument("--baseline", metavar="FILE", type=Path,
                        help="compare the verdicts with this results file instead of the expected verdicts "
                             "(exit codes below)")
@@ -195,7 +209,9 @@ def _command_check(args: argparse.Namespace) -> int:
                 print(f"[{mark}] {outcome.claim.id:<28} {outcome.verdict.value:<12} ({outcome.seconds:.1f}s)",
                       file=sys.stderr, flush=True)
 
-        run = run_claims(registry, claims, context, progress=on_start, done=on_done, timeout=args.timeout)
+        jobs = default_jobs() if args.jobs is None else args.jobs
+        run = run_claims(registry, claims, context, progress=on_start, done=on_done, timeout=args.timeout,
+                         jobs=jobs)
 
     options = {"paper": args.paper, "claim": args.claim}
     document = results_document(run, options)

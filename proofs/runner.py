@@ -19,7 +19,7 @@ from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, c
 from .registry import Registry
 
 __all__ = ["ClaimOutcome", "RunResult", "run_claims", "results_document", "environment", "RESULTS_SCHEMA",
-           "DEFAULT_TIMEOUT", "fork_available"]
+           "DEFAULT_TIMEOUT", "fork_available", "default_jobs"]
 
 RESULTS_SCHEMA = "dqverify.results/1"
 _GOOD = (Verdict.PROVED, Verdict.CONFIRMED)
@@ -110,56 +110,94 @@ def _stop(process) -> None:
     process.join()
 
 
+class _ClaimChild:
+    """One claim's checks running in a forked child, with its pipe, budget and results so far."""
+
+    def __init__(self, claim: Claim, context: CheckContext, timeout: float):
+        fork = multiprocessing.get_context("fork")
+        self.claim = claim
+        self.timeout = timeout
+        self.receive, send = fork.Pipe(duplex=False)
+        self.process = fork.Process(target=_child, args=(claim.checks, context, send), daemon=True,
+                                    name=f"dqverify {claim.id}")
+        self.results: dict[int, CheckResult] = {}
+        self.problem = ""
+        self.finished = False
+        for stream in (sys.stdout, sys.stderr):               # nothing buffered is written twice
+            try:
+                stream.flush()
+            except (AttributeError, OSError, ValueError):
+                pass
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)   # "multi-threaded, fork() may deadlock" (3.12+)
+            self.process.start()
+        send.close()
+        self.began = time.perf_counter()
+        self.deadline = time.monotonic() + timeout if timeout > 0 else None
+
+    def remaining(self) -> float | None:
+        return None if self.deadline is None else max(0.0, self.deadline - time.monotonic())
+
+    def receive_ready(self) -> None:
+        """Read what the child sent (called when the pipe is readable)."""
+        while not self.finished and self.receive.poll():
+            try:
+                index, result = self.receive.recv()
+            except EOFError:
+                self.process.join()
+                self.problem = f"the check process died (exit code {self.process.exitcode})"
+                self.finished = True
+                return
+            if index == "done":
+                self.finished = True
+            else:
+                self.results[index] = result
+
+    def check_budget(self) -> None:
+        if not self.finished and self.deadline is not None and time.monotonic() >= self.deadline:
+            self.problem = f"exceeded the {self.timeout:g} s budget"
+            self.finished = True
+
+    def close(self) -> list[CheckResult]:
+        """Stop the child; one result per check (INCONCLUSIVE for checks that did not finish)."""
+        _stop(self.process)
+        self.receive.close()
+        out = []
+        problem = self.problem
+        for index, check in enumerate(self.claim.checks):
+            if index in self.results:
+                out.append(self.results[index])
+            elif problem and index == len(self.results):
+                out.append(CheckResult("inconclusive", f"stopped: {problem}", check.method,
+                                       evidence={"stopped": problem}, reason=problem))
+            else:
+                out.append(CheckResult("inconclusive", f"not run: the claim {problem}", check.method,
+                                       evidence={"stopped": problem}, reason=f"not run: the claim {problem}"))
+        return out
+
+
 def _run_forked(claim: Claim, context: CheckContext, timeout: float) -> tuple[list[CheckResult], str]:
     """Run a claim's checks in a forked child within ``timeout`` seconds (0: no budget).
 
     Returns the results (one per check) and, when the budget was exceeded or the child died,
     the reason; checks that did not finish are INCONCLUSIVE."""
-    fork = multiprocessing.get_context("fork")
-    receive, send = fork.Pipe(duplex=False)
-    process = fork.Process(target=_child, args=(claim.checks, context, send), daemon=True,
-                           name=f"dqverify {claim.id}")
-    results: dict[int, CheckResult] = {}
-    problem = ""
-    for stream in (sys.stdout, sys.stderr):               # nothing buffered is written twice
-        try:
-            stream.flush()
-        except (AttributeError, OSError, ValueError):
-            pass
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)   # "multi-threaded, fork() may deadlock" (3.12+)
-        process.start()
-    send.close()
-    deadline = time.monotonic() + timeout if timeout > 0 else None
+    child = _ClaimChild(claim, context, timeout)
     try:
-        while True:
-            remaining = None if deadline is None else max(0.0, deadline - time.monotonic())
-            if not receive.poll(remaining):
-                problem = f"exceeded the {timeout:g} s budget"
-                break
-            try:
-                index, result = receive.recv()
-            except EOFError:
-                process.join()
-                problem = f"the check process died (exit code {process.exitcode})"
-                break
-            if index == "done":
-                break
-            results[index] = result
+        while not child.finished:
+            if child.receive.poll(child.remaining()):
+                child.receive_ready()
+            child.check_budget()
     finally:
-        _stop(process)
-        receive.close()
-    out = []
-    for index, check in enumerate(claim.checks):
-        if index in results:
-            out.append(results[index])
-        elif problem and index == len(results):
-            out.append(CheckResult("inconclusive", f"stopped: {problem}", check.method,
-                                   evidence={"stopped": problem}, reason=problem))
-        else:
-            out.append(CheckResult("inconclusive", f"not run: the claim {problem}", check.method,
-                                   evidence={"stopped": problem}, reason=f"not run: the claim {problem}"))
-    return out, problem
+        results = child.close()
+    return results, child.problem
+
+
+def default_jobs() -> int:
+    """Claims run at once by default: the CPUs this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
 
 
 _WARNED: list[bool] = []
@@ -172,6 +210,7 @@ def run_claims(
     progress: Callable[[Claim, int, int], None] | None = None,
     done: Callable[[ClaimOutcome], None] | None = None,
     timeout: float | None = None,
+    jobs: int = 1,
 ) -> RunResult:
     """Run ``claims`` (parts first), then compute verdicts and the status of their ``uses``.
 
@@ -179,7 +218,9 @@ def run_claims(
     process; a claim that overruns is killed and becomes INCONCLUSIVE with the reason
     "exceeded the N s budget".  ``None`` or ``0`` runs in-process without a budget.  Where
     the 'fork' start method is unavailable the checks run in-process, with a warning.
-    A KeyboardInterrupt kills the running child and propagates.
+    A KeyboardInterrupt kills the running child and propagates.  With ``jobs > 1`` (forked
+    mode only) up to ``jobs`` claims run at once; verdicts do not depend on it (every check
+    draws from its own seeded generator), only the order of the ``done`` callbacks does.
     """
     ordered = list(claims)
     ordered.sort(key=lambda c: bool(c.parts))        # parts before the claims made of them
@@ -192,7 +233,11 @@ def run_claims(
                   "without a time budget", file=sys.stderr)
     start = time.perf_counter()
     decided: dict[str, ClaimOutcome] = {}
+    if forked and jobs > 1:
+        _run_parallel(ordered, context, float(timeout), jobs, decided, progress, done)
     for index, claim in enumerate(ordered):
+        if claim.id in decided:
+            continue
         if progress:
             progress(claim, index, len(ordered))
         began = time.perf_counter()
@@ -206,11 +251,7 @@ def run_claims(
                 results, problem = _run_forked(claim, context, float(timeout))
             else:
                 results = [_run_check(check, context) for check in claim.checks]
-            pairs = list(zip(claim.checks, results))
-            decision = combine([r for _, r in pairs], [c.role for c, _ in pairs])
-            if problem:
-                decision = Decision(Verdict.INCONCLUSIVE, decision.scope, problem)
-            outcome = ClaimOutcome(claim, decision, pairs)
+            outcome = _decide(claim, results, problem)
         outcome.seconds = time.perf_counter() - began
         decided[claim.id] = outcome
         if done:
@@ -224,6 +265,48 @@ def run_claims(
                 outcome.uses_status[used] = "not run"
     by_registry = [decided[c.id] for c in registry.claims if c.id in decided]
     return RunResult(by_registry, context.seed, context.quick, time.perf_counter() - start)
+
+
+def _decide(claim: Claim, results: list[CheckResult], problem: str) -> ClaimOutcome:
+    pairs = list(zip(claim.checks, results))
+    decision = combine([r for _, r in pairs], [c.role for c, _ in pairs])
+    if problem:
+        decision = Decision(Verdict.INCONCLUSIVE, decision.scope, problem)
+    return ClaimOutcome(claim, decision, pairs)
+
+
+def _run_parallel(ordered: list[Claim], context: CheckContext, timeout: float, jobs: int,
+                  decided: dict[str, ClaimOutcome], progress, done) -> None:
+    """Run the claims that have checks in up to ``jobs`` forked children at once."""
+    from multiprocessing.connection import wait
+
+    pending = [(index, claim) for index, claim in enumerate(ordered) if claim.checks and not claim.parts]
+    pending.reverse()
+    active: list[_ClaimChild] = []
+    try:
+        while pending or active:
+            while pending and len(active) < jobs:
+                index, claim = pending.pop()
+                if progress:
+                    progress(claim, index, len(ordered))
+                active.append(_ClaimChild(claim, context, timeout))
+            budgets = [r for r in (child.remaining() for child in active) if r is not None]
+            for connection in wait([child.receive for child in active], min(budgets) if budgets else None):
+                for child in active:
+                    if child.receive is connection:
+                        child.receive_ready()
+            for child in list(active):
+                child.check_budget()
+                if child.finished:
+                    active.remove(child)
+                    outcome = _decide(child.claim, child.close(), child.problem)
+                    outcome.seconds = time.perf_counter() - child.began
+                    decided[child.claim.id] = outcome
+                    if done:
+                        done(outcome)
+    finally:
+        for child in active:
+            child.close()
 
 
 def _git_revision() -> str:

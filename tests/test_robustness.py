@@ -92,6 +92,45 @@ def test_a_check_that_kills_its_process_is_inconclusive(monkeypatch, tmp_path):
     assert records["axyb:fast"]["verdict"] == "PROVED"
 
 
+@pytest.mark.parametrize("jobs", ["1", "2", "3"])
+def test_parallel_jobs_keep_budgets_and_registry_order(monkeypatch, tmp_path, jobs):
+    """Two slow claims at once under --jobs 2 take one budget, not two; the results keep the
+    registry's order whatever order the children finish in."""
+    registry = _fake_registry(_claim("axyb:slow-a", Check("sleeps", "exact", _slow(60))),
+                              _claim("axyb:slow-b", Check("sleeps", "exact", _slow(60))),
+                              _claim("axyb:fast", Check("returns", "exact", _fast)),
+                              _claim("axyb:nap", Check("naps", "exact", _slow(0.3))))
+    monkeypatch.setattr(cli, "default_registry", lambda: registry)
+    results = tmp_path / "r.json"
+    began = time.monotonic()
+    assert cli.main(["check", "--timeout", "2", "--jobs", jobs, "--no-progress", "--json", str(results)]) == 1
+    elapsed = time.monotonic() - began
+    records = json.loads(results.read_text())["claims"]
+    assert [r["id"] for r in records] == ["axyb:slow-a", "axyb:slow-b", "axyb:fast", "axyb:nap"]
+    assert [r["verdict"] for r in records] == ["INCONCLUSIVE", "INCONCLUSIVE", "PROVED", "PROVED"]
+    assert all(r["reason"] == "exceeded the 2 s budget" for r in records[:2])
+    if jobs != "1":
+        assert elapsed < 3.9            # both budgets ran side by side (one after the other is >= 4 s)
+
+
+def test_parallel_run_gives_the_same_results_as_a_sequential_one(tmp_path):
+    documents = []
+    for jobs in ("1", "2"):
+        out = tmp_path / f"r{jobs}.json"
+        assert cli.main(["check", *SELECTION, "--quick", "--no-progress", "--jobs", jobs, "--json", str(out)]) == 0
+        document = json.loads(out.read_text())
+        for key in ("generated", "timing", "environment"):
+            document.pop(key, None)
+        documents.append(document)
+    assert documents[0] == documents[1]
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "two"])
+def test_a_bad_jobs_value_is_a_usage_error(value, capsys):
+    assert cli.main(["check", "--jobs", value]) == 2
+    assert "--jobs" in capsys.readouterr().err
+
+
 def test_timeout_zero_runs_in_process(monkeypatch):
     registry = _fake_registry(_claim("axyb:fast", Check("returns", "exact", _fast)))
     monkeypatch.setattr(cli, "default_registry", lambda: registry)
