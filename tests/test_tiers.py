@@ -156,3 +156,20 @@ def test_exact_min_norm_solve_matches_sympy_pinv(rows, cols, rank, thirds):
     expected = Ms.pinv() * bs
     assert [Fraction(str(v)) for v in z.flat] == [Fraction(str(v)) for v in expected]
     assert EXACT.rank(M) == Ms.rank()
+
+
+def test_ball_min_norm_solve_encloses_the_exact_solution_to_50_digits():
+    """Radius-0 balls: the exact flint solution rounded outward, so every ball contains it and is
+    at most 10^-50 wide relative to it (prec 180 bits)."""
+    from numeric import ball_tier
+    from numeric.axyb import coefficient_matrix, rhs_vector
+
+    rng = np.random.default_rng(50)
+    A, B, C = (DQMatrix.random_integer(2, 2, rng) for _ in range(3))
+    M, c = coefficient_matrix(A, B), rhs_vector(C)
+    exact = EXACT.min_norm_solve(M, c)
+    tier = ball_tier(180)
+    balls = tier.min_norm_solve(tier.asarray(M), tier.asarray(c))
+    for ball, value in zip(balls.flat, exact.flat):
+        assert tier.contains(ball, value)
+        assert to_fraction(ball.rad()) <= abs(to_fraction(value)) * to_fraction("1e-50") or value == 0
