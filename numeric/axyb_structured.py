@@ -184,57 +184,74 @@ class StructuredProblem:
         """``a_i^2 + b_j^2`` (m x p, float64: used by the preconditioner only)."""
         return self.alpha[:, None] ** 2 + self.beta[None, :] ** 2
 
+    @cached_property
+    def _diagonal_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        """``a_i`` and ``b_j`` shaped to scale (4, rows, cols) arrays, in the tier."""
+        m, n, p = self.shapes
+        return (self._as_tier(self.alpha[:min(m, n)])[None, :, None],
+                self._as_tier(self.beta[:min(n, p)])[None, None, :])
+
+    def _pinv_factors(self, cut: float) -> tuple[np.ndarray, np.ndarray]:
+        """``a_i / (a_i^2 + b_j^2)`` and ``b_j / (a_i^2 + b_j^2)`` (0 where that is <= cut^2)."""
+        cached = self.__dict__.setdefault("_pinv_cache", {})
+        if cut not in cached:
+            m, n, p = self.shapes
+            lam = self.lam()
+            inv = np.where(lam > cut * cut, 1.0 / np.where(lam > 0, lam, 1.0), 0.0)
+            k, l = min(m, n), min(n, p)
+            cached[cut] = (self._as_tier(self.alpha[:k, None] * inv[:k, :])[None],
+                           self._as_tier(self.beta[None, :l] * inv[:, :l])[None])
+        return cached[cut]
+
+    def _combine(self, X: np.ndarray, x_factor: np.ndarray, Y: np.ndarray, y_factor: np.ndarray) -> np.ndarray:
+        """``x_factor * X - Y * y_factor`` on the m x p grid (X has n rows, Y has n columns)."""
+        m, n, p = self.shapes
+        k, l = min(m, n), min(n, p)
+        tier = self.tier
+        with tier.context():
+            if m == n == p:
+                return X * x_factor - Y * y_factor
+            out = tier.zeros((4, m, p))
+            out[:, :k, :] = X[:, :k, :] * x_factor
+            out[:, :, :l] = out[:, :, :l] - Y[:, :, :l] * y_factor
+        return out
+
+    def _split_scaled(self, R: np.ndarray, x_factor: np.ndarray, y_factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(x_factor * R, -R * y_factor)`` placed into X (n x p) and Y (m x n)."""
+        m, n, p = self.shapes
+        k, l = min(m, n), min(n, p)
+        tier = self.tier
+        with tier.context():
+            if m == n == p:
+                return R * x_factor, -(R * y_factor)
+            X, Y = tier.zeros((4, n, p)), tier.zeros((4, m, n))
+            X[:, :k, :] = R[:, :k, :] * x_factor
+            Y[:, :, :l] = -R[:, :, :l] * y_factor
+        return X, Y
+
     def D(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
         """Standard-part map ``A~_st X - Y B~_st`` on (4, ., .) arrays."""
         tier = self.tier
         if not self.diagonal:
             with tier.context():
                 return _qmul(tier, self.A[:4], X) - _qmul(tier, Y, self.B[:4])
-        m, n, p = self.shapes
-        k, l = min(m, n), min(n, p)
-        out = tier.zeros((4, m, p))
-        with tier.context():
-            out[:, :k, :] = X[:, :k, :] * self._as_tier(self.alpha[:k])[None, :, None]
-            out[:, :, :l] = out[:, :, :l] - Y[:, :, :l] * self._as_tier(self.beta[:l])[None, None, :]
-        return out
+        x_factor, y_factor = self._diagonal_factors
+        return self._combine(X, x_factor, Y, y_factor)
 
     def D_adjoint(self, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tier = self.tier
         if not self.diagonal:
             with tier.context():
                 return _qmul(tier, _qH(tier, self.A[:4]), R), -_qmul(tier, R, _qH(tier, self.B[:4]))
-        m, n, p = self.shapes
-        k, l = min(m, n), min(n, p)
-        X, Y = tier.zeros((4, n, p)), tier.zeros((4, m, n))
-        with tier.context():
-            X[:, :k, :] = R[:, :k, :] * self._as_tier(self.alpha[:k])[None, :, None]
-            Y[:, :, :l] = -R[:, :, :l] * self._as_tier(self.beta[:l])[None, None, :]
-        return X, Y
+        return self._split_scaled(R, *self._diagonal_factors)
 
     def D_diagonal_pinv(self, R: np.ndarray, cut: float) -> tuple[np.ndarray, np.ndarray]:
         """Pseudoinverse of the *diagonal* of D (entries with ``a_i^2 + b_j^2 <= cut^2`` dropped)."""
-        tier = self.tier
-        m, n, p = self.shapes
-        lam = self.lam()
-        inv = np.where(lam > cut * cut, 1.0 / np.where(lam > 0, lam, 1.0), 0.0)
-        k, l = min(m, n), min(n, p)
-        X, Y = tier.zeros((4, n, p)), tier.zeros((4, m, n))
-        with tier.context():
-            X[:, :k, :] = R[:, :k, :] * self._as_tier(self.alpha[:k, None] * inv[:k, :])[None]
-            Y[:, :, :l] = -R[:, :, :l] * self._as_tier(self.beta[None, :l] * inv[:, :l])[None]
-        return X, Y
+        return self._split_scaled(R, *self._pinv_factors(cut))
 
     def D_diagonal_pinv_adjoint(self, X: np.ndarray, Y: np.ndarray, cut: float) -> np.ndarray:
-        tier = self.tier
-        m, n, p = self.shapes
-        lam = self.lam()
-        inv = np.where(lam > cut * cut, 1.0 / np.where(lam > 0, lam, 1.0), 0.0)
-        k, l = min(m, n), min(n, p)
-        out = tier.zeros((4, m, p))
-        with tier.context():
-            out[:, :k, :] = X[:, :k, :] * self._as_tier(self.alpha[:k, None] * inv[:k, :])[None]
-            out[:, :, :l] = out[:, :, :l] - Y[:, :, :l] * self._as_tier(self.beta[None, :l] * inv[:, :l])[None]
-        return out
+        x_factor, y_factor = self._pinv_factors(cut)
+        return self._combine(X, x_factor, Y, y_factor)
 
     @cached_property
     def _dual_multipliers(self) -> tuple[_Multiplier, _Multiplier, _Multiplier, _Multiplier]:
@@ -289,6 +306,34 @@ def _off_diagonal(tier: Tier, Q: np.ndarray, s: np.ndarray) -> float:
     return float(tier.max_abs(residual))
 
 
+def _dual_row_equilibration(P: StructuredProblem, scaling: np.ndarray) -> np.ndarray:
+    """``(1 + d)^(-1/2)``, ``d`` an estimate of the squared row norms of ``S K (I - D_d^+ D)``.
+
+    The rows of the dual block ``[S K P_k, S D]`` have squared norm ``1 + d_ij`` (``S D`` has
+    orthonormal rows).  Kernel directions of D are ``(b_j, a_i) / sqrt(lambda_ij)`` per entry, so
+    ``d_ij ~ S_ij^2 (sum_i' |A_I,ii'|^2 b_j^2 / lambda_i'j + sum_j' |B_I,j'j|^2 a_i^2 / lambda_ij')``
+    (|q x| = |q| |x| spreads evenly over the four output components; the one cross term at
+    (i, j) is left out).  Scaling those rows back to about unit norm is one more invertible
+    left factor: the solution set, and so the minimal-norm solution, stay the same.
+    """
+    m, n, p = P.shapes
+    alpha2 = np.zeros(n)
+    alpha2[:min(m, n)] = P.alpha[:min(m, n)] ** 2
+    beta2 = np.zeros(n)
+    beta2[:min(n, p)] = P.beta[:min(n, p)] ** 2
+    a1 = np.sum(np.asarray(P.A[4:], dtype=np.float64) ** 2, axis=0)      # |A_I,ii'|^2, m x n
+    b1 = np.sum(np.asarray(P.B[4:], dtype=np.float64) ** 2, axis=0)      # |B_I,j'j|^2, n x p
+    # kernel share of each unknown entry: X (n x p) and Y (m x n); untouched entries are all kernel
+    lam_x = alpha2[:, None] + P.beta[None, :] ** 2
+    share_x = np.where(lam_x > 0, (P.beta[None, :] ** 2) / np.where(lam_x > 0, lam_x, 1.0), 1.0)
+    share_x[min(m, n):, :] = 1.0
+    lam_y = P.alpha[:, None] ** 2 + beta2[None, :]
+    share_y = np.where(lam_y > 0, (P.alpha[:, None] ** 2) / np.where(lam_y > 0, lam_y, 1.0), 1.0)
+    share_y[:, min(n, p):] = 1.0
+    d = scaling ** 2 * (a1 @ share_x + share_y @ b1)
+    return 1.0 / np.sqrt(1.0 + d)
+
+
 def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable, Callable, Callable]:
     """``E M`` and its adjoint, and ``c -> E c`` (step 3 of the module notes)."""
     tier = P.tier
@@ -296,9 +341,10 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
     lam = P.lam()
     scaling = np.where(lam > 0, 1.0 / np.sqrt(np.where(lam > 0, lam, 1.0)), 1.0)
     S = P._as_tier(scaling)[None]
+    S_dual = P._as_tier(scaling * _dual_row_equilibration(P, scaling))[None]
 
-    def project_kernel(X0, Y0):          # (I - D_d^+ D) on the standard part of the unknowns
-        px, py = P.D_diagonal_pinv(P.D(X0, Y0), cut)
+    def project_kernel(X0, Y0, DX0):      # (I - D_d^+ D) on the standard part, given D(X0, Y0)
+        px, py = P.D_diagonal_pinv(DX0, cut)
         return X0 - px, Y0 - py
 
     def project_kernel_adjoint(X0, Y0):  # (I - D^T D_d^{+T})
@@ -308,15 +354,16 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
     def apply(z):
         X, Y = P.split(z)
         with tier.context():
-            top = P.D(X[:4], Y[:4]) * S
-            kx, ky = project_kernel(X[:4], Y[:4])
-            bottom = (P.K(kx, ky) + P.D(X[4:], Y[4:])) * S
+            d0 = P.D(X[:4], Y[:4])
+            top = d0 * S
+            kx, ky = project_kernel(X[:4], Y[:4], d0)
+            bottom = (P.K(kx, ky) + P.D(X[4:], Y[4:])) * S_dual
         return np.concatenate([top.ravel(), bottom.ravel()])
 
     def apply_adjoint(r):
         with tier.context():
             T0 = r[:4 * m * p].reshape(4, m, p) * S
-            T1 = r[4 * m * p:].reshape(4, m, p) * S
+            T1 = r[4 * m * p:].reshape(4, m, p) * S_dual
             dx0, dy0 = P.D_adjoint(T0)
             kx, ky = project_kernel_adjoint(*P.K_adjoint(T1))
             dx1, dy1 = P.D_adjoint(T1)
@@ -328,7 +375,7 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
         C0, C1 = c[:4 * m * p].reshape(4, m, p), c[4 * m * p:].reshape(4, m, p)
         with tier.context():
             top = C0 * S
-            bottom = (C1 - P.K(*P.D_diagonal_pinv(C0, cut))) * S
+            bottom = (C1 - P.K(*P.D_diagonal_pinv(C0, cut))) * S_dual
         return np.concatenate([top.ravel(), bottom.ravel()])
 
     return apply, apply_adjoint, precondition

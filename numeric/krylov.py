@@ -66,7 +66,7 @@ def lsqr(tier: Tier, apply: Callable[[np.ndarray], np.ndarray], apply_adjoint: C
     tol = 32 * tier_eps(tier) if tol is None else tol
     with tier.context():
         zero = tier.scalar(0)
-        beta = _norm(tier, b)
+        beta = bnorm = _norm(tier, b)
         x = apply_adjoint(b) * zero
         if beta == 0:
             return LSQRRun(x, 0, True, "right-hand side is zero", [0.0], [0.0])
@@ -99,15 +99,15 @@ def lsqr(tier: Tier, apply: Callable[[np.ndarray], np.ndarray], apply_adjoint: C
             rhobar = -c * alpha
             phi = c * phibar
             phibar = s * phibar
-            x = x + w * (phi / rho)
+            x += w * (phi / rho)
             w = v - w * (theta / rho)
             xnorm_sq = np.dot(x, x)
             anorm = tier_sqrt(tier, anorm_sq)
-            relative_residual = float(phibar / tier_sqrt(tier, np.dot(b, b)))
+            relative_residual = float(phibar / bnorm)
             normal = float(abs(phibar * alpha * c) / (anorm * phibar)) if phibar != 0 else 0.0
             residuals.append(relative_residual)
             normals.append(normal)
-            if phibar <= tol * _norm(tier, b) + tol * anorm * tier_sqrt(tier, xnorm_sq):
+            if phibar <= tol * bnorm + tol * anorm * tier_sqrt(tier, xnorm_sq):
                 reason, converged = "compatible system solved (S1)", True
                 break
             if normal <= tol:

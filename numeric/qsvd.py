@@ -64,14 +64,6 @@ def from_complex_columns(x: np.ndarray) -> QMatrix:
     return QMatrix.from_complex_adjoint(np.hstack([x, j_partner(x)]), FLOAT64)
 
 
-def _project_out(x: np.ndarray, basis: np.ndarray) -> np.ndarray:
-    """Remove from ``x`` its components along the columns of ``basis`` and their J partners."""
-    partners = j_partner(basis)
-    for _ in range(2):                      # classical Gram-Schmidt, twice is enough
-        x = x - basis @ (basis.conj().T @ x) - partners @ (partners.conj().T @ x)
-    return x
-
-
 def _accept_norm(dim: int) -> float:
     """Smallest remainder norm the greedy pass accepts when building a ``dim``-column unitary.
 
@@ -89,19 +81,29 @@ def _extend_basis(basis: np.ndarray, candidates: np.ndarray, count: int, min_nor
     """Append normalized remainders of the candidate columns (in order) whose norm exceeds
     ``min_norm`` until ``basis`` has ``count`` columns; also return the accepted indices.
     """
-    columns, taken = list(basis.T), []
+    rows, have = candidates.shape[0], basis.shape[1]
+    columns = np.zeros((rows, count), dtype=complex)       # filled in place: no per-step copies
+    partners = np.zeros((rows, count), dtype=complex)
+    columns[:, :have] = basis
+    partners[:, :have] = j_partner(basis)
+    taken: list[int] = []
     for index in range(candidates.shape[1]):
-        if len(columns) == count:
+        if have == count:
             break
-        current = np.array(columns).T.reshape(candidates.shape[0], len(columns))
-        rest = _project_out(candidates[:, index], current)
+        rest = candidates[:, index]
+        for _ in range(2):                                  # classical Gram-Schmidt, twice is enough
+            current, twins = columns[:, :have], partners[:, :have]
+            # A^H x as conj(A^T conj(x)): conjugating the vector, not the matrix
+            rest = rest - current @ np.conj(current.T @ np.conj(rest)) - twins @ np.conj(twins.T @ np.conj(rest))
         norm = np.linalg.norm(rest)
         if norm > min_norm:
-            columns.append(rest / norm)
+            columns[:, have] = rest / norm
+            partners[:, have] = j_partner(columns[:, have:have + 1])[:, 0]
+            have += 1
             taken.append(index)
-    if len(columns) < count:
-        raise ArithmeticError(f"J-closed completion found {len(columns)} of {count} columns")
-    return np.array(columns, dtype=complex).T.reshape(candidates.shape[0], count), taken
+    if have < count:
+        raise ArithmeticError(f"J-closed completion found {have} of {count} columns")
+    return columns, taken
 
 
 def quaternion_svd(Q: QMatrix) -> tuple[QMatrix, np.ndarray, QMatrix]:
