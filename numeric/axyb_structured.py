@@ -20,8 +20,10 @@ quaternion matrix products only, O(n^3) work per step.
    system is onto, hence consistent, and any invertible ``E`` leaves its solution set
    unchanged.  With ``S = diag(a_i^2 + b_j^2)^(-1/2)`` and ``D_d^+`` the pseudoinverse of the
    diagonal, ``E = [[S, 0], [-S K D_d^+, S]]`` turns the system into
-   ``[[S D, 0], [S K (I - D_d^+ D), S D]]``, whose spread is that of ``D`` alone.  LSQR from
-   zero on ``E M z = E c`` therefore converges to the minimal-norm solution ``M^+ c``.
+   ``[[S D, 0], [S K (I - D_d^+ D), S D]]``, whose spread is that of ``D`` alone.  The dual
+   block rows are then scaled back to about unit norm (:func:`_dual_row_equilibration`, one
+   more invertible left factor).  LSQR from zero on ``E M z = E c`` therefore converges to the
+   minimal-norm solution ``M^+ c``.
 4. **Otherwise** (``D`` not onto: rank-deficient standard parts, or m > n < p) the system may
    be inconsistent, and left preconditioning would change the least-squares problem; LSQR runs
    unpreconditioned on ``M`` (still O(n^3) per step, more iterations).
