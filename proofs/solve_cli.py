@@ -103,6 +103,7 @@ examples:
   dqverify solve axyb --input examples/axyb-ex4.2.txt --tier mp --dps 30 --output sol.json
   dqverify solve axyb-hermitian --input examples/axyb-ex4.4.txt --text
   dqverify solve axyb --input problem.json --tier float64 --certify --form printed
+  dqverify solve axyb --input big.json --tier float64 --method structured --output sol.json
   dqverify solve dqsys --input examples/dqsys-ex4.1.txt
   dqverify solve dqsys-eta --eta j --input problem.json --text
 """
