@@ -803,6 +803,21 @@ def main(argv=None) -> int:
         return worker_main(args.worker)
     from proofs.files import write_bytes_atomic, write_text_atomic
 
+    # decide about the output directory and the options before minutes of measuring
+    if args.out.exists() and not args.out.is_dir():
+        parser.error(f"--out {args.out} exists and is not a directory")
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"cannot create --out {args.out}: {error.strerror or error}")
+    if args.big_repeats:
+        try:
+            values = [int(v) for v in args.big_repeats.split(",")]
+        except ValueError:
+            values = []
+        if len(values) != len(BIG_SIZES) or min(values) < 1:
+            parser.error(f"--big-repeats needs {len(BIG_SIZES)} positive counts (one per n in {BIG_SIZES})")
+
     started = time.perf_counter()
     load_start = _loadavg()
     sources = source_digests()

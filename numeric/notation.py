@@ -155,8 +155,12 @@ def parse_problem_json(document: Any, tier: Tier = EXACT) -> tuple[str | None, d
     if not isinstance(document, dict):
         raise NotationError("a problem file must be a JSON object")
     schema = document.get("schema")
+    if schema is None:
+        raise NotationError(f"the JSON object has no \"schema\" field; add \"schema\": \"{PROBLEM_SCHEMA}\"")
     if schema != PROBLEM_SCHEMA:
         raise NotationError(f"schema is {schema!r}; expected {PROBLEM_SCHEMA!r}")
+    if "problem" in document and not isinstance(document["problem"], str):
+        raise NotationError(f"\"problem\" must be a string such as \"axyb\", not {document['problem']!r}")
     matrices = document.get("matrices")
     if not isinstance(matrices, dict) or not matrices:
         raise NotationError("\"matrices\" must be an object mapping names to matrices")
@@ -192,7 +196,7 @@ def read_problem(path: Path, tier: Tier = EXACT) -> tuple[str | None, dict[str, 
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise NotationError(f"{path} is not UTF-8 text") from None
-    if text.lstrip().startswith("{"):
+    if text.lstrip()[:1] in ("{", "["):
         try:
             document = json.loads(text)
         except json.JSONDecodeError as error:

@@ -60,8 +60,7 @@ examples:
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
-        self.print_usage(sys.stderr)
-        raise SystemExit(f"dqverify: error: {message}") from None
+        raise SystemExit(f"dqverify: error: {message} (see `{self.prog} --help`)") from None
 
 
 def _seconds(text: str) -> float:
@@ -182,6 +181,9 @@ def _command_check(args: argparse.Namespace) -> int:
 
     if args.replay is not None:
         return _command_replay(args)
+    if args.jobs is not None and args.jobs > 1 and not args.timeout:
+        raise UsageError(f"--jobs {args.jobs} runs claims in forked children, which --timeout 0 turns off; "
+                         f"drop --timeout 0 (a budget of 0 runs everything in this process, one claim at a time)")
     for target in (args.json, args.junit):
         if target is not None and not (target.parent if str(target.parent) else Path(".")).is_dir():
             raise UsageError(f"cannot write {target}: directory {target.parent} does not exist")

@@ -345,8 +345,10 @@ def run_solve(args: argparse.Namespace) -> int:
     method = _method(args, tier, unknowns)
     limit = (STRUCTURED_UNKNOWN_LIMITS if method == "structured" else UNKNOWN_LIMITS)[tier.name]
     if unknowns > limit:
-        hint = ("; --method structured goes further" if method == "dense" and tier.name in STRUCTURED_UNKNOWN_LIMITS
-                else "")
+        hint = ""
+        if method == "dense" and tier.name in STRUCTURED_UNKNOWN_LIMITS:
+            hint = ("; --form printed needs the dense solver, so this size cannot be run as printed"
+                    if args.form == "printed" else "; --method structured goes further")
         raise UsageError(f"problem too large for the {method} solver in the {tier.name} tier: A is {m}x{n}, "
                          f"B is {n}x{p}, so 8n(p+m) = {unknowns} real unknowns; the limit is {limit}{hint}")
     exact_possible = unknowns <= UNKNOWN_LIMITS["exact"]

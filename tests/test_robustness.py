@@ -535,3 +535,35 @@ def test_fuzz_argument_parsing(argv, capsys):
     assert "Traceback" not in captured.out + captured.err
     assert code in (0, 1, 2)
     assert len([line for line in captured.err.splitlines() if line.startswith("dqverify: error")]) <= 1
+
+
+def test_jobs_with_timeout_zero_is_a_usage_error(capsys):
+    assert cli.main(["check", "--jobs", "2", "--timeout", "0", "--quick"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--timeout 0" in err[0]
+
+
+@pytest.mark.parametrize("argv", [["check", "--paper", "nope"], ["check", "--seed", "abc"],
+                                  ["solve", "axyb"], ["solve", "axyb", "--input", "x", "--tier", "quad"]])
+def test_argument_errors_are_one_line_with_a_help_pointer(argv):
+    out = subprocess.run([sys.executable, "-m", "proofs.cli", *argv], capture_output=True, text=True, cwd=ROOT,
+                         timeout=60)
+    lines = out.stderr.strip().splitlines()
+    assert out.returncode == 2 and len(lines) == 1, out.stderr
+    assert lines[0].startswith("dqverify: error:") and "--help" in lines[0]
+
+
+@pytest.mark.parametrize("content, words", [
+    ('{"matrices": {}}', ['no "schema" field', "dqverify.problem/1"]),
+    ("[1, 2]", ["must be a JSON object"]),
+    ('{"schema": "dqverify.problem/1", "problem": 5, "matrices": {"A": [[[1,0,0,0,0,0,0,0]]]}}',
+     ['"problem" must be a string']),
+])
+def test_problem_json_mistakes_get_plain_messages(tmp_path, content, words):
+    path = tmp_path / "p.json"
+    path.write_text(content)
+    out = subprocess.run([sys.executable, "-m", "proofs.cli", "solve", "axyb", "--input", str(path)],
+                         capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
+    for word in words:
+        assert word in out.stderr
