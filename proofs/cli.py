@@ -112,7 +112,7 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("--json", metavar="FILE", type=Path, help="write the results (schema dqverify.results/1)")
     check.add_argument("--junit", metavar="FILE", type=Path, help="write JUnit XML, one test case per claim")
     check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
-    check.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    check.add_argument("--no-progress", action="store_true", help="no progress bar and no per-claim lines on stderr")
     check.add_argument("--timeout", type=_seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
                        help="time budget per claim (default %(default)g); an overrun is INCONCLUSIVE; 0 disables")
     check.add_argument("--jobs", type=_jobs, default=None, metavar="N",
