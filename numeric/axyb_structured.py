@@ -43,7 +43,8 @@ import numpy as np
 from .axyb import AXYBSolution, _check_sizes, exact_certificate, coefficient_matrix, rhs_vector, residual_fr
 from .krylov import lsqr, tier_eps
 from .conventions import QUATERNION_TABLE
-from .matrices import DQMatrix, QMatrix, _quaternion_matmul
+from .matrices import DQMatrix, QMatrix
+from .matrices import _quaternion_matmul as _qmul
 from .qsvd import quaternion_svd
 from .tiers import Tier
 
@@ -56,10 +57,6 @@ def _qH(tier: Tier, q: np.ndarray) -> np.ndarray:
     """Conjugate transpose of a (4, m, n) quaternion component array."""
     with tier.context():
         return np.transpose(q, (0, 2, 1)) * _CONJ
-
-
-def _qmul(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.ndarray:
-    return _quaternion_matmul(tier, left, right)
 
 
 class _Multiplier:
@@ -97,13 +94,6 @@ class _Multiplier:
         return np.transpose((stacked @ self.right_block).reshape(rows, 4, n), (1, 0, 2))
 
 
-def _dq_mul(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.ndarray:
-    with tier.context():
-        st = _qmul(tier, left[:4], right[:4])
-        du = _qmul(tier, left[:4], right[4:]) + _qmul(tier, left[4:], right[:4])
-    return np.concatenate([st, du])
-
-
 def dual_adjoint_apply(tier: Tier, A: np.ndarray, B: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The adjoint of ``(X, Y) -> AX - YB`` for the real inner product of all eight components:
     ``X = (A_st^H R_st + A_I^H R_I) + (A_st^H R_I) eps``, ``Y = -[(R_st B_st^H + R_I B_I^H) + (R_I B_st^H) eps]``.
@@ -115,6 +105,12 @@ def dual_adjoint_apply(tier: Tier, A: np.ndarray, B: np.ndarray, R: np.ndarray) 
         y0 = -(_qmul(tier, R[:4], b0h) + _qmul(tier, R[4:], b1h))
         y1 = -_qmul(tier, R[4:], b0h)
     return np.concatenate([x0, x1]), np.concatenate([y0, y1])
+
+
+def _sandwich(tier: Tier, left: np.ndarray, M: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """``left M right`` for an (8, ., .) dual quaternion array and quaternion ``left``, ``right``
+    (both parts alike: the factors have no dual part)."""
+    return np.concatenate([_qmul(tier, _qmul(tier, left, M[k:k + 4]), right) for k in (0, 4)])
 
 
 def _orthonormalize(tier: Tier, U: np.ndarray, steps: int = 8) -> np.ndarray:
@@ -164,8 +160,9 @@ class StructuredProblem:
         (m, n), (_, p) = A.shape, B.shape
         UA, a, VA = _unitary_factors(tier, A.standard)
         UB, b, VB = _unitary_factors(tier, B.standard)
-        left = lambda U, M, V: np.concatenate([_qmul(tier, _qmul(tier, _qH(tier, U), M[k:k + 4]), V) for k in (0, 4)])
-        At, Bt, Ct = left(UA, A.data, VA), left(UB, B.data, VB), left(UA, C.data, VB)
+        UAh, UBh = _qH(tier, UA), _qH(tier, UB)
+        At, Bt, Ct = (_sandwich(tier, UAh, A.data, VA), _sandwich(tier, UBh, B.data, VB),
+                      _sandwich(tier, UAh, C.data, VB))
         alpha, beta = np.zeros(m), np.zeros(p)
         alpha[:min(m, n)] = a
         beta[:min(n, p)] = b
@@ -384,10 +381,9 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
 
 
 def _herm(tier: Tier, X: np.ndarray) -> np.ndarray:
-    """``(X + X^H) / 2`` for an (8, n, n) dual quaternion array (both parts conjugated)."""
-    conj = np.array([1, -1, -1, -1, 1, -1, -1, -1]).reshape(8, 1, 1)
-    with tier.context():
-        return (X + np.transpose(X, (0, 2, 1)) * conj) * tier.scalar(0.5)
+    """``(X + X^H) / 2``, the orthogonal projection onto Hermitian matrices, on an (8, n, n) array."""
+    M = DQMatrix(X, tier)
+    return (M + M.H).scale(0.5).data
 
 
 def _default_tol(tier: Tier) -> float:
@@ -459,8 +455,8 @@ def _solve_general(A, B, C, tol, maxiter):
         strategy = "unpreconditioned LSQR (standard parts not onto: least squares)"
     Xt, Yt = P.split(run.x)
     with tier.context():
-        X = np.concatenate([_qmul(tier, _qmul(tier, P.VA, Xt[k:k + 4]), _qH(tier, P.VB)) for k in (0, 4)])
-        Y = np.concatenate([_qmul(tier, _qmul(tier, P.UA, Yt[k:k + 4]), _qH(tier, P.UB)) for k in (0, 4)])
+        X = _sandwich(tier, P.VA, Xt, _qH(tier, P.VB))
+        Y = _sandwich(tier, P.UA, Yt, _qH(tier, P.UB))
     precond = {"preconditioned": onto, "diagonal_standard_part": P.diagonal,
                "svd_offdiagonal": P.offdiagonal,
                "min_sqrt_lambda": float(np.sqrt(lam.min())) if lam.size else 0.0}
@@ -470,16 +466,15 @@ def _solve_general(A, B, C, tol, maxiter):
 def _solve_hermitian(A, B, C, tol, maxiter):
     tier = A.tier
     n = A.shape[0]
-    a, b = A.data, B.data
     size = 8 * n * n
 
     def apply(z):
-        X, Y = _herm(tier, z[:size].reshape(8, n, n)), _herm(tier, z[size:].reshape(8, n, n))
-        with tier.context():
-            return (_dq_mul(tier, a, X) - _dq_mul(tier, Y, b)).ravel()
+        X = DQMatrix(_herm(tier, z[:size].reshape(8, n, n)), tier)
+        Y = DQMatrix(_herm(tier, z[size:].reshape(8, n, n)), tier)
+        return (A @ X - Y @ B).data.ravel()
 
     def adjoint(r):
-        X, Y = dual_adjoint_apply(tier, a, b, r.reshape(8, n, n))
+        X, Y = dual_adjoint_apply(tier, A.data, B.data, r.reshape(8, n, n))
         return np.concatenate([_herm(tier, X).ravel(), _herm(tier, Y).ravel()])
 
     run = lsqr(tier, apply, adjoint, C.data.ravel(), tol=tol, maxiter=maxiter)

@@ -279,17 +279,30 @@ class MpTier(Tier):
 _RANK_PRIME = 2 ** 61 - 1
 
 
+def _common_denominator(values) -> flint.fmpz:
+    """The least common multiple of the denominators of some fmpq values."""
+    d = flint.fmpz(1)
+    for q in {v.q for v in values}:
+        d = d * q // d.gcd(q)
+    return d
+
+
+def _pivots(reduced, rank: int) -> list[int]:
+    """Pivot columns of a reduced row echelon form with ``rank`` nonzero rows."""
+    pivots, col = [], 0
+    for row in range(rank):
+        while reduced[row, col] == 0:
+            col += 1
+        pivots.append(col)
+    return pivots
+
+
 def _solve_rational(gram: flint.fmpz_mat, rhs: flint.fmpq_mat) -> flint.fmpq_mat:
     """``gram^-1 rhs`` for an integer ``gram`` (flint's multimodular solver; raises
     ZeroDivisionError when ``gram`` is singular)."""
-    scale = flint.fmpz(1)
-    for i in range(rhs.nrows()):
-        for j in range(rhs.ncols()):
-            q = rhs[i, j].q
-            if q != 1:
-                scale = scale * q // scale.gcd(q)
-    integer_rhs = flint.fmpz_mat(rhs.nrows(), rhs.ncols(),
-                                 [rhs[i, j].p * (scale // rhs[i, j].q) for i in range(rhs.nrows()) for j in range(rhs.ncols())])
+    values = [rhs[i, j] for i in range(rhs.nrows()) for j in range(rhs.ncols())]
+    scale = _common_denominator(values)
+    integer_rhs = flint.fmpz_mat(rhs.nrows(), rhs.ncols(), [v.p * (scale // v.q) for v in values])
     return gram.solve(integer_rhs) * flint.fmpq(1, scale)
 
 
@@ -332,9 +345,7 @@ class ExactTier(Tier):
         flat = np.asarray(matrix, dtype=object).ravel()
         nonzero = np.flatnonzero(flat != 0)               # structured systems are mostly zeros
         values = [self.scalar(v) for v in flat[nonzero]]
-        d = flint.fmpz(1)
-        for q in {v.q for v in values}:
-            d = d * q // d.gcd(q)
+        d = _common_denominator(values)
         entries = [0] * flat.size
         for index, v in zip(nonzero.tolist(), values):
             entries[index] = v.p * (d // v.q)
@@ -365,7 +376,6 @@ class ExactTier(Tier):
             return self.zeros((cols, rhs.shape[1]))
         M, d = self.to_integer(matrix)                    # matrix = M / d, so matrix^+ = d M^+
         b = self.to_flint(rhs)
-        z = None
         try:
             if rows <= cols:
                 z = flint.fmpq_mat(M.transpose()) * _solve_rational(M * M.transpose(), b)
@@ -375,11 +385,7 @@ class ExactTier(Tier):
             reduced, den, rank = M.rref()
             if rank == 0:
                 return self.zeros((cols, rhs.shape[1]))
-            pivots, col = [], 0
-            for row in range(rank):
-                while reduced[row, col] == 0:
-                    col += 1
-                pivots.append(col)
+            pivots = _pivots(reduced, rank)
             F = flint.fmpz_mat([[M[i, j] for j in pivots] for i in range(rows)])
             G = flint.fmpz_mat([[reduced[i, j] for j in range(cols)] for i in range(rank)])
             # M = F (G / den), so M^+ = den G^+ F^+
@@ -397,13 +403,7 @@ class ExactTier(Tier):
         if matrix.size == 0:
             return []
         reduced, _, rank = self.to_integer(matrix)[0].rref()
-        pivots = []
-        col = 0
-        for row in range(rank):
-            while reduced[row, col] == 0:
-                col += 1
-            pivots.append(col)
-        return pivots
+        return _pivots(reduced, rank)
 
     def full_rank_factorization(self, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``matrix = F G`` with F the pivot columns (full column rank) and G the nonzero rref rows."""

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from .errors import UsageError
+from .errors import OneLineParser, UsageError
 from .files import write_text_atomic
 from .junit import junit_xml
 from .model import CheckContext, Verdict
@@ -58,11 +58,6 @@ examples:
 """
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
-        raise SystemExit(f"dqverify: error: {message} (see `{self.prog} --help`)") from None
-
-
 def _seconds(text: str) -> float:
     try:
         value = float(text)
@@ -93,14 +88,14 @@ def write_atomic(path: Path, text: str) -> None:
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
+    parser = OneLineParser(
         prog="dqverify",
         description="Verification suite and reference oracle for dual quaternion matrix equations. "
                     "Checks the numbered statements of three papers (axyb, dqsys, sdqo) mechanically.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_EPILOG,
     )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
 
     check = sub.add_parser("check", help="run the checks and compare every verdict with its expected verdict",
                            formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)

@@ -25,7 +25,7 @@ from typing import Any, Sequence, TextIO
 
 import numpy as np
 
-from .errors import UsageError
+from .errors import OneLineParser, UsageError
 from .files import write_bytes_atomic, write_text_atomic
 
 __all__ = ["add_oracle_parser", "run_oracle", "export_corpus", "load_corpus", "solve_corpus",
@@ -434,16 +434,10 @@ def run_oracle(args: argparse.Namespace) -> int:
     raise UsageError("oracle needs an action: export, verify or solve")
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:
-        self.print_usage(sys.stderr)
-        raise SystemExit(f"dqverify: error: {message}") from None
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """``dqverify oracle ...`` on its own: ``main(["export", DIR])``."""
-    parser = _Parser(prog="dqverify")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    parser = OneLineParser(prog="dqverify")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     add_oracle_parser(sub)
     try:
         args = parser.parse_args(["oracle", *(argv if argv is not None else sys.argv[1:])])
