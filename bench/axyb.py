@@ -158,15 +158,15 @@ def _reset_peak() -> bool:
 
 
 def _float_inputs(n: int, seed: int):
-    from numeric.matrices import DQMatrix
-    from numeric.tiers import FLOAT64
+    from dqverify.numeric.matrices import DQMatrix
+    from dqverify.numeric.tiers import FLOAT64
     rng = np.random.default_rng(seed)
     return tuple(DQMatrix(rng.standard_normal((8, n, n)), FLOAT64) for _ in range(3))
 
 
 def _exact_inputs(n: int, seed: int):
-    from numeric.matrices import DQMatrix
-    from numeric.tiers import EXACT
+    from dqverify.numeric.matrices import DQMatrix
+    from dqverify.numeric.tiers import EXACT
     rng = np.random.default_rng(seed)
     return tuple(DQMatrix.random_integer(n, n, rng, EXACT, bound=EXACT_BOUND) for _ in range(3))
 
@@ -208,8 +208,8 @@ def _jsonable(value, depth: int = 0):
 
 def _rel_residual_float(A, B, C, X, Y) -> float:
     """``||AX - YB - C||_{F^R} / ||C||_{F^R}``, computed the same way for every solver (in float64)."""
-    from numeric.matrices import DQMatrix
-    from numeric.tiers import FLOAT64
+    from dqverify.numeric.matrices import DQMatrix
+    from dqverify.numeric.tiers import FLOAT64
     if A.tier.name != "float64":
         A, B, C, X, Y = (DQMatrix(FLOAT64.asarray(M.data), FLOAT64) for M in (A, B, C, X, Y))
     R = A @ X - Y @ B - C
@@ -218,9 +218,9 @@ def _rel_residual_float(A, B, C, X, Y) -> float:
 
 def _solver(kind: str):
     if kind == "structured":
-        from numeric.axyb_structured import solve_axyb_structured
+        from dqverify.numeric.axyb_structured import solve_axyb_structured
         return lambda A, B, C: solve_axyb_structured(A, B, C, hermitian=False)
-    from numeric.axyb import solve_axyb
+    from dqverify.numeric.axyb import solve_axyb
     return solve_axyb
 
 
@@ -234,7 +234,7 @@ def run_worker(spec: dict) -> dict:
         record.update(status="unavailable", error=f"{type(exc).__name__}: {exc}")
         return record
 
-    from numeric.tiers import mp_tier
+    from dqverify.numeric.tiers import mp_tier
     if kind in ("exact", "mp"):
         A, B, C = _exact_inputs(n, seed)
         wA, wB, wC = _exact_inputs(1, WARMUP_SEED)
@@ -373,7 +373,7 @@ def dqverify_command() -> list[str]:
     found = shutil.which("dqverify")
     if found:
         return [found]
-    return [sys.executable, "-c", "import sys; from proofs.cli import main; sys.exit(main())"]
+    return [sys.executable, "-c", "import sys; from dqverify.cli.main import main; sys.exit(main())"]
 
 
 def time_check(quick: bool, repeats: int, workdir: Path, timeout: float, index: int, total: int) -> dict:
@@ -801,7 +801,7 @@ def main(argv=None) -> int:
     args, parser = parse_args(sys.argv[1:] if argv is None else argv)
     if args.worker is not None:
         return worker_main(args.worker)
-    from proofs.files import write_bytes_atomic, write_text_atomic
+    from dqverify.cli.files import write_bytes_atomic, write_text_atomic
 
     # decide about the output directory and the options before minutes of measuring
     if args.out.exists() and not args.out.is_dir():

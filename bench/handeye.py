@@ -1,7 +1,7 @@
 """Benchmark: dqverify's two-stage dual quaternion hand-eye solvers against OpenCV.
 
-Compares :func:`numeric.handeye.solve_axxb` with ``cv2.calibrateHandEye`` (TSAI, PARK, HORAUD,
-ANDREFF, DANIILIDIS) and :func:`numeric.handeye.solve_axyb` with
+Compares :func:`numeric.handeye.solve_handeye_axxb` with ``cv2.calibrateHandEye`` (TSAI, PARK, HORAUD,
+ANDREFF, DANIILIDIS) and :func:`numeric.handeye.solve_handeye_axyb` with
 ``cv2.calibrateRobotWorldHandEye`` (SHAH, LI), on synthetic data (noise-free and noisy, fixed
 seeds recorded in the output) and on every real data set in ``../shared/handeye-data``.
 
@@ -34,10 +34,10 @@ sys.path.insert(0, str(HERE.parent))
 
 import cv2  # noqa: E402
 
-from numeric.handeye import (  # noqa: E402
-    homogeneous, invert, relative_motions, rotation_angle_deg, rotation_from_quat, solve_axxb, solve_axyb,
+from dqverify.numeric.handeye import (  # noqa: E402
+    homogeneous, invert, relative_motions, rotation_angle_deg, rotation_from_quat, solve_handeye_axxb, solve_handeye_axyb,
 )
-from numeric.handeye_data import PoseSet, load_ethz, load_opencv_regression, load_tabb  # noqa: E402
+from dqverify.numeric.handeye_data import PoseSet, load_ethz, load_opencv_regression, load_tabb  # noqa: E402
 
 HAND_EYE_METHODS = {
     "TSAI": cv2.CALIB_HAND_EYE_TSAI, "PARK": cv2.CALIB_HAND_EYE_PARK, "HORAUD": cv2.CALIB_HAND_EYE_HORAUD,
@@ -122,7 +122,7 @@ def run_dataset(ps: PoseSet) -> list[dict]:
     truth = ps.truth.get("cam2gripper")
     candidates = []
     t0 = time.perf_counter()
-    ours = solve_axxb(A, B)
+    ours = solve_handeye_axxb(A, B)
     candidates.append(("dqverify axxb", ours.X, time.perf_counter() - t0))
     for name, code in HAND_EYE_METHODS.items():
         t0 = time.perf_counter()
@@ -138,7 +138,7 @@ def run_dataset(ps: PoseSet) -> list[dict]:
     tX, tY = ps.truth.get("base2world"), ps.truth.get("gripper2cam")
     candidates = []
     t0 = time.perf_counter()
-    r = solve_axyb(Aa, Ba)
+    r = solve_handeye_axyb(Aa, Ba)
     candidates.append(("dqverify axyb", r.X, r.Y, time.perf_counter() - t0))
     for name, code in RWHE_METHODS.items():
         t0 = time.perf_counter()
@@ -188,7 +188,7 @@ def main() -> int:
         all_rows.extend(run_dataset(ps))
     # our default ETH pairs (strided) for reference
     A, B = ethz_full.motions()
-    r = solve_axxb(A, B)
+    r = solve_handeye_axxb(A, B)
     all_rows.append({"dataset": ethz_full.name + " (strided pairs, our default)", "model": "axxb",
                      "method": "dqverify axxb", "rot_err_deg": None, "trans_err": None,
                      "rot_res_rms_deg": r.rotation_rms_deg, "trans_res_rms": r.translation_rms, "unit": "m",

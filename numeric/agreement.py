@@ -3,7 +3,7 @@
 ``agreement_digits(a, b)`` is ``-log10(max|a - b| / max(max|b|, tiny))``, capped at the
 precision of the better tier; 0 when they disagree in the leading digit.
 
->>> from numeric import EXACT, FLOAT64, DQMatrix
+>>> from dqverify.numeric import EXACT, FLOAT64, DQMatrix
 >>> X = DQMatrix.from_entries([[[1, 2, 3, 4, 5, 6, 7, 8]]], EXACT)
 >>> agreement_digits(X.to_tier(FLOAT64), X)
 17.0

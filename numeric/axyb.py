@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .conventions import CONJUGATION_SIGNS_DQ
+from dqverify.conventions import CONJUGATION_SIGNS_DQ
 from .matrices import DQMatrix
 from .tiers import EXACT, Tier
 

@@ -42,7 +42,7 @@ import numpy as np
 
 from .axyb import AXYBSolution, _check_sizes, exact_certificate, coefficient_matrix, rhs_vector, residual_fr
 from .krylov import lsqr, tier_eps
-from .conventions import QUATERNION_TABLE
+from dqverify.conventions import QUATERNION_TABLE
 from .matrices import DQMatrix, QMatrix
 from .matrices import _quaternion_matmul as _qmul
 from .qsvd import quaternion_svd

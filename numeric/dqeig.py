@@ -42,7 +42,7 @@ A group of odd complex size means the policy failed; ``ArithmeticError`` is rais
 quaternion Hermitian ``A + t A_d`` are ``lambda_i + t lambda_{i,j} + O(t^2)``.
 
 >>> import numpy as np
->>> from numeric.tiers import FLOAT64
+>>> from dqverify.numeric.tiers import FLOAT64
 >>> A, expected = exact_hermitian_instance(np.random.default_rng(1), 3, (2, 1), [1, -2, 5],
 ...                                        standard_values=[3, -1])
 >>> [str(v) for v in expected]

@@ -48,7 +48,7 @@ from typing import Any, Iterable, Sequence
 
 import flint
 
-from .conventions import QUATERNION_TABLE
+from dqverify.conventions import QUATERNION_TABLE
 from .dual import DualNumber, _div, _is_scalar, scalar_sqrt
 
 __all__ = [

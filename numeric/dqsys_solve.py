@@ -27,7 +27,7 @@ lies in the range of S), and ``residual_FR_squared`` is ``||AX - B||_{F^R}^2 + |
 
 Examples
 --------
->>> from numeric.notation import parse_text
+>>> from dqverify.numeric.notation import parse_text
 >>> m = parse_text("A = [2, 0 ; 0, 1]\\nB = [0, 1 ; 1, 0]")
 >>> solve_dqsys(m["A"], m["B"]).consistent
 True

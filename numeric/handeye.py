@@ -26,14 +26,14 @@ Conventions
   then ``T -> q^`` is a group homomorphism, ``dq(T1 T2) = dq(T1) dq(T2)``, so that A X = X B is
   exactly (26).
 * ``q`` and ``-q`` give the same matrix.  Inputs may be given either as 4 x 4 matrices or as
-  8-vectors of either sign; the solvers choose the signs themselves (see :func:`solve_axxb`).
+  8-vectors of either sign; the solvers choose the signs themselves (see :func:`solve_handeye_axxb`).
 
 Two-stage problems solved (exactly what each stage minimizes)
 ------------------------------------------------------------
 Write ``C_i = L(a_i) - R(b_i)`` where ``L(p) q = p q`` and ``R(p) q = q p`` are the 4 x 4
 matrices of left and right multiplication.
 
-AX = XB (:func:`solve_axxb`)
+AX = XB (:func:`solve_handeye_axxb`)
     stage 1:  min_{|q| = 1}  sum_i |s_i a_i q - q b_i|^2  =  q^T M q,  M = sum_i C_i^T C_i
               (signs s_i in {+1, -1} chosen as described there): the eigenvector of the smallest
               eigenvalue of the symmetric 4 x 4 matrix M.
@@ -42,7 +42,7 @@ AX = XB (:func:`solve_axxb`)
               the squared dual residual  |s_i (a_i q_d + a_id q) - (q b_id + q_d b_i)|^2.
               When stage 1 is exact this equals (1/4) sum_i ||(R_Ai - I) t - (R_X t_Bi - t_Ai)||^2,
               the translation block of A_i X - X B_i.
-AX = YB (:func:`solve_axyb`)
+AX = YB (:func:`solve_handeye_axyb`)
     stage 1:  min_{|q_x| = |q_y| = 1} sum_i |s_i a_i q_x - q_y b_i|^2 = z^T M z with the 8 x 8
               M = [[n I, -S], [-S^T, n I]], S = sum_i s_i L(a_i)^T R(b_i), z = (q_x, q_y); its
               smallest eigenvector is (u, v)/sqrt(2) with (u, v) the top singular pair of S.
@@ -65,7 +65,7 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from .conventions import COMPONENTS
+from dqverify.conventions import COMPONENTS
 
 __all__ = [
     "COMPONENTS",
@@ -88,8 +88,8 @@ __all__ = [
     "rotation_angle_deg",
     "invert",
     "relative_motions",
-    "solve_axxb",
-    "solve_axyb",
+    "solve_handeye_axxb",
+    "solve_handeye_axyb",
     "paper_formulation_determines_dual_part",
 ]
 
@@ -385,7 +385,7 @@ def _axxb_stage1_matrix(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarr
 
 
 def _axxb_stage1(a: np.ndarray, b: np.ndarray, max_iter: int = 10):
-    """Rotation q_x: smallest eigenvector of M, with per-pair signs s_i aligned (see solve_axxb)."""
+    """Rotation q_x: smallest eigenvector of M, with per-pair signs s_i aligned (see solve_handeye_axxb)."""
     s = np.where(a[:, 0] * b[:, 0] < 0, -1.0, 1.0)
     for iteration in range(1, max_iter + 1):
         M = _axxb_stage1_matrix(a, b, s)
@@ -425,7 +425,7 @@ def _axxb_stage2_system(a: np.ndarray, b: np.ndarray, s: np.ndarray, q: np.ndarr
     return J, rhs
 
 
-def solve_axxb(A_list: Sequence[Any], B_list: Sequence[Any], *,
+def solve_handeye_axxb(A_list: Sequence[Any], B_list: Sequence[Any], *,
                degeneracy_tol: float = DEGENERACY_TOL, stage2: str = "dual") -> HandEyeResult:
     """Solve A_i X = X B_i (paper sdqo (23), as (26) / (28)) in two stages (Theorem 4.1).
 
@@ -541,7 +541,7 @@ def _axyb_stage2_system(a, b, s, qx, qy):
     return J, rhs
 
 
-def solve_axyb(A_list: Sequence[Any], B_list: Sequence[Any], *,
+def solve_handeye_axyb(A_list: Sequence[Any], B_list: Sequence[Any], *,
                degeneracy_tol: float = DEGENERACY_TOL, stage2: str = "dual") -> HandEyeResult:
     """Solve A_i X = Y B_i (paper sdqo (25), as (27) / (29); Zhuang-Roth-Sudhakar, Li-Wang-Wu).
 
@@ -658,8 +658,8 @@ def paper_formulation_determines_dual_part(A_list: Sequence[Any], B_list: Sequen
     ``f_d`` along the infeasible direction x_d = x (nonzero for noisy data), which shows that (6)
     is what makes ``f_d`` flat.
 
-    It also reports the conventional least-squares stage 2 used by :func:`solve_axxb` /
-    :func:`solve_axyb` (``min sum_i |r_id|^2`` subject to (6)): the nullity of its 4n x 3
+    It also reports the conventional least-squares stage 2 used by :func:`solve_handeye_axxb` /
+    :func:`solve_handeye_axyb` (``min sum_i |r_id|^2`` subject to (6)): the nullity of its 4n x 3
     (4n x 6) matrix, singular values ``<= rank_tol * sigma_max`` counted as zero.  That one is
     determined (nullity 0) for >= 2 motions with non-parallel axes, and has nullity >= 1 for a
     single motion pair or parallel axes (the translation along the common axis is free).

@@ -50,13 +50,13 @@ __all__ = [
 ]
 
 def _data_root() -> Path:
-    """``$DQVERIFY_HANDEYE_DATA``, else ``../shared/handeye-data`` beside the checkout, else
-    ``/work/shared/handeye-data``."""
+    """``$DQVERIFY_HANDEYE_DATA``, else the copy shipped in the checkout (``data/handeye/``),
+    else ``../shared/handeye-data`` beside the checkout."""
     import os
 
-    candidates = [os.environ.get("DQVERIFY_HANDEYE_DATA", ""),
-                  Path(__file__).resolve().parent.parent.parent / "shared" / "handeye-data",
-                  Path("/work/shared/handeye-data")]
+    checkout = Path(__file__).resolve().parent.parent
+    candidates = [os.environ.get("DQVERIFY_HANDEYE_DATA", ""), checkout / "data" / "handeye",
+                  checkout.parent / "shared" / "handeye-data"]
     for candidate in candidates:
         if candidate and Path(candidate).is_dir():
             return Path(candidate)

@@ -11,7 +11,7 @@ paper's S1 (``||r|| <= btol ||b|| + atol ||A|| ||x||``, a compatible system) and
 (``||A^T r|| <= atol ||A|| ||r||``, a least-squares solution).
 
 >>> import numpy as np
->>> from numeric.tiers import FLOAT64
+>>> from dqverify.numeric.tiers import FLOAT64
 >>> M = np.array([[1.0, 2.0], [2.0, 4.0], [0.0, 0.0]])      # rank 1, inconsistent right side
 >>> run = lsqr(FLOAT64, lambda v: M @ v, lambda v: M.T @ v, np.array([1.0, 0.0, 1.0]), tol=1e-14)
 >>> bool(np.allclose(run.x, np.linalg.pinv(M) @ [1.0, 0.0, 1.0], atol=1e-13))

@@ -8,7 +8,7 @@ read-only so nobody can change a value in place.
 The product is driven by the quaternion table of the conventions module (the symbolic
 layer writes the Hamilton formulas out by hand; tests compare the two).
 
->>> from numeric.tiers import EXACT
+>>> from dqverify.numeric.tiers import EXACT
 >>> X = DQMatrix.from_entries([[[1, 2, 0, 1, 0, 1, 3, 0]]], EXACT)
 >>> Z = DQMatrix.from_entries([[[0, 1, 1, 0, 2, 0, 0, 1]]], EXACT)
 >>> bool(((X @ Z).psi() == X.psi() @ Z.psi()).all())          # paper axyb, Theorem 2.2 (1)
@@ -19,16 +19,18 @@ True
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable, Sequence
+from fractions import Fraction
+from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 
-from .conventions import (
+from dqverify.conventions import (
     CONJUGATION_SIGNS_Q,
     ETA_UNITS,
     PSI_PRINTED_PATTERN,
     QUATERNION_TABLE,
 )
+
 from .tiers import EXACT, Tier, to_fraction
 
 __all__ = ["QMatrix", "DQMatrix", "quaternion_unit"]
@@ -118,6 +120,25 @@ class _Hyper:
                     raise ValueError(f"entry ({i + 1},{j + 1}) has {len(entry)} components, expected {cls.NCOMP}")
                 data[:, i, j] = entry
         return cls(tier.asarray(data) if data.size else tier.zeros(data.shape), tier)
+
+    from_rows = from_entries       # the JSON codec's reader: ``from_rows(M.to_rows(), tier) == M``
+
+    def to_rows(self, number: Callable[[Fraction], str] = str) -> list:
+        """The JSON codec's writer: rows of entries, each a list of ``NCOMP`` strings in component order.
+
+        Every value is first turned into its exact rational (a float64 or mp value is the binary
+        number it holds; a ball, its midpoint) and then written by ``number`` (default: the exact
+        fraction, as in the problem and results JSON).
+
+        >>> M = DQMatrix.from_rows([[[1, "1/2", 0, 0, 0, 0, 0, 3]]])
+        >>> M.to_rows()
+        [[['1', '1/2', '0', '0', '0', '0', '0', '3']]]
+        >>> DQMatrix.from_rows(M.to_rows()) == M
+        True
+        """
+        m, n = self.shape
+        return [[[number(to_fraction(self._data[c, i, j])) for c in range(self.NCOMP)] for j in range(n)]
+                for i in range(m)]
 
     @classmethod
     def from_components(cls, components: Sequence[Any], tier: Tier = EXACT):

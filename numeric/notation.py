@@ -29,13 +29,14 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from dqverify.schemas import PROBLEM_SCHEMA
+
 from .matrices import DQMatrix
 from .tiers import EXACT, Tier
 
 __all__ = ["NotationError", "parse_quaternion", "parse_text", "parse_problem_json", "read_problem",
            "PROBLEM_SCHEMA", "format_dq_text"]
 
-PROBLEM_SCHEMA = "dqverify.problem/1"
 # A coefficient is an integer ratio (3/7) or a decimal with an optional short exponent (0.83, 2e-3);
 # a ratio after a decimal point or an exponent is refused, and exponents have at most 4 digits so that
 # exact parsing stays fast.

@@ -28,7 +28,9 @@ from typing import Any, Callable
 import mpmath
 import numpy as np
 
-from .conventions import PSI_PRINTED_PATTERN
+from dqverify.conventions import PSI_PRINTED_PATTERN
+from dqverify.schemas import VECTORS_SCHEMA
+
 from .matrices import DQMatrix, QMatrix
 from .tiers import EXACT, FLOAT64, ball_tier, to_fraction
 
@@ -38,7 +40,7 @@ __all__ = [
     "grade_vector", "frac_str", "decimal_str",
 ]
 
-SCHEMA_ID = "dqverify.vectors/1"
+SCHEMA_ID = VECTORS_SCHEMA
 COMPONENTS = ["st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k"]
 DIGITS = 50
 UNIT_ROUNDOFF = 2.0 ** -52
@@ -582,8 +584,8 @@ def float64_answers(vector: dict) -> dict[str, np.ndarray]:
 
         As, Bs = list(reference_array(inp["A"])), list(reference_array(inp["B"]))
         if op == "handeye-axxb":
-            return {"X": np.asarray(handeye.solve_axxb(As, Bs).X, float)}
-        res = handeye.solve_axyb(As, Bs)
+            return {"X": np.asarray(handeye.solve_handeye_axxb(As, Bs).X, float)}
+        res = handeye.solve_handeye_axyb(As, Bs)
         return {"X": np.asarray(res.X, float), "Y": np.asarray(res.Y, float)}
     raise ValueError(f"unknown operation {op!r}")
 

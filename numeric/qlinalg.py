@@ -10,7 +10,7 @@ The float64 and mp tiers use the complex adjoint ``chi`` (also a ``*``-homomorph
 :mod:`numeric.tiers`; singular values of ``chi(A)`` come in equal pairs, so the rank is the
 count above the tolerance divided by two, rounded up (a split pair is reported).
 
->>> from numeric.tiers import EXACT
+>>> from dqverify.numeric.tiers import EXACT
 >>> A = QMatrix.from_entries([[[1, 0, 0, 0], [0, 1, 0, 0]], [[0, 1, 0, 0], [-1, 0, 0, 0]]], EXACT)
 >>> quaternion_rank(A)       # row 2 = i * row 1
 1

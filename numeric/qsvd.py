@@ -32,7 +32,7 @@ exactly when their complex vectors together with their ``J`` partners are orthon
    together with the matching columns of ``U`` and ``V``.
 
 >>> import numpy as np
->>> from numeric.tiers import FLOAT64
+>>> from dqverify.numeric.tiers import FLOAT64
 >>> Q = QMatrix(np.random.default_rng(0).standard_normal((4, 3, 2)), FLOAT64)
 >>> U, s, V = quaternion_svd(Q)
 >>> bool(unitary_defect(U) < 1e-13 and unitary_defect(V) < 1e-13 and s[0] >= s[1] >= 0)

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import flint
 import numpy as np
 
-from numeric import EXACT, DQMatrix
-from numeric.axyb import brute_force_matrix, hermitian_basis_matrix, rhs_vector
+from dqverify.numeric import EXACT, DQMatrix
+from dqverify.numeric.axyb import brute_force_matrix, hermitian_basis_matrix, rhs_vector
 
 __all__ = ["SolutionSet", "solution_set", "min_weighted_norm_solution", "axyb_ground_truth",
            "hermitian_ground_truth", "random_low_rank", "random_hermitian"]

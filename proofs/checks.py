@@ -327,12 +327,12 @@ def sampled_check(
 
 def fraction_rows(array: np.ndarray) -> list:
     """Nested lists of exact strings for a 2-D array of exact numbers."""
-    from numeric.tiers import to_fraction
+    from dqverify.numeric.tiers import to_fraction
 
     return [[str(to_fraction(v)) for v in row] for row in array]
 
 
 def as_fraction(value: Any) -> Fraction:
-    from numeric.tiers import to_fraction
+    from dqverify.numeric.tiers import to_fraction
 
     return to_fraction(value)

@@ -26,13 +26,18 @@ from __future__ import annotations
 
 import enum
 import hashlib
+import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 import numpy as np
+from dqverify.schemas import VERDICTS
 
 __all__ = [
     "Verdict",
+    "Mutant",
+    "MUTATION_KINDS",
+    "MUTANT_SEPARATOR",
     "OUTCOMES",
     "METHODS",
     "CheckResult",
@@ -46,12 +51,16 @@ __all__ = [
 
 
 class Verdict(str, enum.Enum):
+    """The verdicts of :data:`dqverify.schemas.VERDICTS`, in that order."""
     PROVED = "PROVED"
     CONFIRMED = "CONFIRMED"
     REFUTED = "REFUTED"
     INCONCLUSIVE = "INCONCLUSIVE"
     VACUOUS = "VACUOUS"
     NOT_CHECKED = "NOT_CHECKED"
+
+
+assert tuple(v.value for v in Verdict) == VERDICTS, "Verdict must follow dqverify.schemas.VERDICTS"
 
 
 OUTCOMES = ("proved", "confirmed", "refuted", "inconclusive", "vacuous")
@@ -133,6 +142,38 @@ class Check:
             object.__setattr__(self, "replay", self.run.replay)
 
 
+#: What a mutant changed in the statement it was made from (issue #13).
+MUTATION_KINDS = ("drop-condition", "flip-sign", "conjugation", "transpose", "move-number", "swap-size", "other")
+_SLUG = re.compile(r"^[a-z0-9][a-z0-9.+=_-]*$")
+
+
+@dataclass(frozen=True)
+class Mutant:
+    """A statement made false on purpose by changing one thing in a claim.
+
+    ``dqverify check --mutants`` runs ``checks`` as a claim of its own, expecting REFUTED: a
+    mutant that survives shows a check without the power to reject that change (a gap in an
+    instance generator), or a redundant condition (then a claim of its own, to be proved).
+    ``name`` is a slug, unique within the claim (``drop-c3lb3``, ``entry-x11-st.1+0.05``).
+    """
+
+    name: str
+    kind: str
+    description: str
+    checks: tuple[Check, ...]
+
+    def __post_init__(self) -> None:
+        if not _SLUG.match(self.name):
+            raise ValueError(f"mutant name {self.name!r} is not a slug (lower case, digits, . + = _ -)")
+        if self.kind not in MUTATION_KINDS:
+            raise ValueError(f"unknown mutation kind {self.kind!r}; one of {', '.join(MUTATION_KINDS)}")
+        if not self.checks:
+            raise ValueError(f"mutant {self.name!r} has no check")
+
+
+MUTANT_SEPARATOR = "~"
+
+
 @dataclass(frozen=True)
 class Claim:
     """One statement of a paper, as printed or corrected.
@@ -152,6 +193,16 @@ class Claim:
     reading: str = ""
     hypotheses: tuple[str, ...] = ()
     pending: str = ""
+    mutants: tuple[Mutant, ...] = ()
+    mutant_of: str = ""
+
+    def mutant_claims(self) -> list["Claim"]:
+        """Each mutant as a claim ``<id>~<mutant name>`` whose expected verdict is REFUTED."""
+        return [Claim(id=f"{self.id}{MUTANT_SEPARATOR}{m.name}", title=f"mutant of {self.id}: {m.description}",
+                      statement=f"{self.statement} \\quad\\text{{[mutant: {m.description}]}}",
+                      expected=Verdict.REFUTED, checks=m.checks, form=f"mutant ({m.kind})",
+                      reading=m.description, mutant_of=self.id)
+                for m in self.mutants]
 
     @property
     def paper(self) -> str:

@@ -20,36 +20,15 @@ import json
 from pathlib import Path
 from typing import Any, TextIO
 
-from .errors import UsageError
+from dqverify.errors import InputError
+
 from .model import Check, CheckContext, CheckResult, Claim, jsonable
 from .runner import RESULTS_SCHEMA, _run_check
 
-__all__ = ["read_json", "locate", "replay_claim"]
+__all__ = ["locate", "replay_claim"]
 
 EXIT_REPRODUCES, EXIT_NO_LONGER_FAILS = 0, 1
 _SHOW = 3000                  # characters of a counterexample printed
-
-
-def read_json(path: Path, what: str) -> Any:
-    """Parse a JSON file; every failure becomes a one-line :class:`UsageError`."""
-    try:
-        raw = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise UsageError(f"{what} {path} does not exist") from None
-    except IsADirectoryError:
-        raise UsageError(f"{what} {path} is a directory") from None
-    except OSError as error:
-        raise UsageError(f"cannot read {what} {path}: {error.strerror or error}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise UsageError(f"{what} {path} is not UTF-8 text") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as error:
-        raise UsageError(f"{what} {path} is not JSON: {error.msg} at line {error.lineno} column {error.colno}") from None
-    except (ValueError, RecursionError) as error:
-        raise UsageError(f"{what} {path} is not usable JSON: {type(error).__name__}") from None
 
 
 def _is_int(value: Any) -> bool:
@@ -63,18 +42,18 @@ def locate(data: Any, claim: Claim, path: Path) -> tuple[dict, str | None, dict]
     ``{"seed": ..., "quick": ...}`` when the file is a whole results document.
     """
     if not isinstance(data, dict):
-        raise UsageError(f"{path} holds no JSON object (a results file, a claim record or a counterexample)")
+        raise InputError(f"{path} holds no JSON object (a results file, a claim record or a counterexample)")
     settings: dict = {}
     record: dict | None = None
     if "schema" in data or "claims" in data:
         if data.get("schema") != RESULTS_SCHEMA:
-            raise UsageError(f"{path} has schema {data.get('schema')!r}, expected {RESULTS_SCHEMA!r}")
+            raise InputError(f"{path} has schema {data.get('schema')!r}, expected {RESULTS_SCHEMA!r}")
         records = data.get("claims")
         if not isinstance(records, list):
-            raise UsageError(f"{path} has no list of claims")
+            raise InputError(f"{path} has no list of claims")
         found = [r for r in records if isinstance(r, dict) and r.get("id") == claim.id]
         if not found:
-            raise UsageError(f"{path} has no record of claim {claim.id}")
+            raise InputError(f"{path} has no record of claim {claim.id}")
         record = found[0]
         if _is_int(data.get("seed")):
             settings["seed"] = data["seed"]
@@ -82,7 +61,7 @@ def locate(data: Any, claim: Claim, path: Path) -> tuple[dict, str | None, dict]
             settings["quick"] = data["quick"]
     elif "id" in data and any(key in data for key in ("verdict", "evidence", "counterexample")):
         if data["id"] != claim.id:
-            raise UsageError(f"{path} holds the record of claim {data['id']!r}, not {claim.id}")
+            raise InputError(f"{path} holds the record of claim {data['id']!r}, not {claim.id}")
         record = data
     if record is None:                      # a bare counterexample
         name = data.get("check") if isinstance(data.get("check"), str) else None
@@ -91,12 +70,12 @@ def locate(data: Any, claim: Claim, path: Path) -> tuple[dict, str | None, dict]
     if not counterexample:
         verdict = record.get("verdict", "unknown")
         if claim.parts:
-            raise UsageError(f"claim {claim.id} has no stored counterexample (verdict {verdict}); it is made of parts "
+            raise InputError(f"claim {claim.id} has no stored counterexample (verdict {verdict}); it is made of parts "
                              f"({', '.join(claim.parts)}): replay a refuted part")
-        raise UsageError(f"claim {claim.id} has no stored counterexample (verdict {verdict}); "
+        raise InputError(f"claim {claim.id} has no stored counterexample (verdict {verdict}); "
                          f"only a REFUTED claim can be replayed")
     if not isinstance(counterexample, dict):
-        raise UsageError(f"the stored counterexample of {claim.id} in {path} is not a JSON object")
+        raise InputError(f"the stored counterexample of {claim.id} in {path} is not a JSON object")
     name = record.get("counterexample_check")
     if not isinstance(name, str):             # results written before the record named its check
         evidence = record.get("evidence")
@@ -121,14 +100,14 @@ def _choose_check(claim: Claim, name: str | None, counterexample: dict) -> Check
         for check in claim.checks:
             if check.name == name:
                 return check
-        raise UsageError(f"claim {claim.id} has no check named {name!r} (was the registry changed since?)")
+        raise InputError(f"claim {claim.id} has no check named {name!r} (was the registry changed since?)")
     if len(claim.checks) == 1:
         return claim.checks[0]
     kind = _kind_of(counterexample)
     fitting = [c for c in claim.checks if kind and getattr(c.replay, "kind", None) == kind]
     if len(fitting) == 1:
         return fitting[0]
-    raise UsageError(f"the counterexample does not say which check of {claim.id} stored it; "
+    raise InputError(f"the counterexample does not say which check of {claim.id} stored it; "
                      f"pass the claim's record or the whole results file (or add \"check\": NAME)")
 
 
@@ -137,13 +116,15 @@ def _show(value: Any) -> str:
     return text if len(text) <= _SHOW else text[:_SHOW] + f" ... ({len(text)} characters)"
 
 
-def replay_claim(claim: Claim, path: Path, seed: int, quick: bool, out: TextIO) -> int:
-    """Replay the stored counterexample of ``claim`` from ``path``; print what happened."""
+def replay_claim(claim: Claim, data: Any, path: Path, seed: int, quick: bool, out: TextIO) -> int:
+    """Replay the stored counterexample of ``claim`` in ``data`` (the parsed JSON of ``path``); print what happened.
+
+    Raises :class:`dqverify.errors.InputError` when ``data`` holds no usable counterexample of the claim.
+    """
     if not claim.checks:
         if claim.parts:
-            raise UsageError(f"claim {claim.id} is made of parts ({', '.join(claim.parts)}): replay a refuted part")
-        raise UsageError(f"claim {claim.id} has no check to replay")
-    data = read_json(path, "replay file")
+            raise InputError(f"claim {claim.id} is made of parts ({', '.join(claim.parts)}): replay a refuted part")
+        raise InputError(f"claim {claim.id} has no check to replay")
     counterexample, name, settings = locate(data, claim, path)
     check = _choose_check(claim, name, counterexample)
     print(f"replay of {claim.id}, check {check.name!r} ({check.method})", file=out)
@@ -152,10 +133,10 @@ def replay_claim(claim: Claim, path: Path, seed: int, quick: bool, out: TextIO) 
         try:
             result: CheckResult = check.replay(counterexample)
         except ValueError as error:
-            raise UsageError(f"cannot replay the counterexample of {claim.id}: {str(error).splitlines()[0]}") from None
+            raise InputError(f"cannot replay the counterexample of {claim.id}: {str(error).splitlines()[0]}") from None
         except Exception as error:   # a counterexample that does not fit the check's inputs
             detail = str(error).splitlines()[0] if str(error) else ""
-            raise UsageError(f"cannot replay the counterexample of {claim.id}: {type(error).__name__}"
+            raise InputError(f"cannot replay the counterexample of {claim.id}: {type(error).__name__}"
                              f"{': ' + detail if detail else ''}") from None
         how = "the stored instance alone"
     else:

@@ -15,13 +15,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
 
-from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, combine, combine_parts, jsonable
-from .registry import Registry
+from dqverify.schemas import RESULTS_SCHEMA
 
-__all__ = ["ClaimOutcome", "RunResult", "run_claims", "results_document", "environment", "RESULTS_SCHEMA",
+from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, combine, combine_parts, jsonable
+from .registry import Registry, default_registry
+
+__all__ = ["ClaimOutcome", "RunResult", "check", "run_claims", "run_mutants", "mutation_summary", "results_document", "environment", "RESULTS_SCHEMA",
            "DEFAULT_TIMEOUT", "fork_available", "default_jobs"]
 
-RESULTS_SCHEMA = "dqverify.results/1"
 _GOOD = (Verdict.PROVED, Verdict.CONFIRMED)
 DEFAULT_TIMEOUT = 300.0
 
@@ -267,6 +268,81 @@ def run_claims(
     return RunResult(by_registry, context.seed, context.quick, time.perf_counter() - start)
 
 
+def check(claims: Iterable[str] = (), *, paper: str | None = None, quick: bool = False, seed: int = 0,
+          timeout: float | None = None, jobs: int = 1, registry: Registry | None = None) -> RunResult:
+    """Check claims by id (with their parts), or every claim of ``paper``, or every claim.
+
+    The Python face of ``dqverify check``: the same verdicts for the same ``seed`` and ``quick``.
+
+    >>> run = check(["axyb:def2.1"], quick=True)
+    >>> [(o.claim.id, o.verdict.value, o.as_expected) for o in run.outcomes]
+    [('axyb:def2.1', 'PROVED', True)]
+    """
+    registry = default_registry() if registry is None else registry
+    if claims:
+        chosen = registry.closure(list(claims))
+        if paper is not None:
+            chosen = [c for c in chosen if c.paper == paper]
+    elif paper is not None:
+        chosen = registry.for_paper(paper)
+    else:
+        chosen = list(registry.claims)
+    return run_claims(registry, chosen, CheckContext(seed=seed, quick=quick), timeout=timeout, jobs=jobs)
+
+
+def run_mutants(claims: Iterable[Claim], context: CheckContext, progress=None, done=None,
+                timeout: float | None = None, jobs: int = 1) -> RunResult:
+    """Run every mutant of ``claims`` (issue #13): each is a claim expected REFUTED."""
+    mutants = [m for claim in claims for m in claim.mutant_claims()]
+    return run_claims(Registry(tuple(mutants)), mutants, context, progress=progress, done=done, timeout=timeout,
+                      jobs=jobs)
+
+
+def mutation_summary(claims: Iterable[Claim], run: RunResult) -> dict:
+    """The mutation score: killed (REFUTED) mutants over declared mutants, per paper and per claim.
+
+    A mutant is killed only when its checks refute it; any other verdict (CONFIRMED, PROVED,
+    INCONCLUSIVE, VACUOUS) is a survivor, listed by name with its verdict and reason.
+    """
+    by_id = {o.claim.id: o for o in run.outcomes}
+    per_claim: dict[str, dict] = {}
+    per_paper: dict[str, dict] = {}
+    survivors = []
+    for claim in claims:
+        if not claim.mutants:
+            continue
+        row = per_claim.setdefault(claim.id, {"declared": 0, "killed": 0, "survivors": []})
+        paper = per_paper.setdefault(claim.paper, {"declared": 0, "killed": 0})
+        for mutant, mutant_claim in zip(claim.mutants, claim.mutant_claims()):
+            outcome = by_id.get(mutant_claim.id)
+            if outcome is None:
+                continue
+            row["declared"] += 1
+            paper["declared"] += 1
+            if outcome.verdict is Verdict.REFUTED:
+                row["killed"] += 1
+                paper["killed"] += 1
+            else:
+                row["survivors"].append(mutant.name)
+                survivors.append({"id": mutant_claim.id, "claim": claim.id, "mutant": mutant.name, "kind": mutant.kind,
+                                  "description": mutant.description, "verdict": outcome.verdict.value,
+                                  "reason": outcome.decision.reason})
+    declared = sum(p["declared"] for p in per_paper.values())
+    killed = sum(p["killed"] for p in per_paper.values())
+
+    def score(row):
+        return round(row["killed"] / row["declared"], 4) if row["declared"] else None
+
+    for row in (*per_claim.values(), *per_paper.values()):
+        row["score"] = score(row)
+    kinds: dict[str, int] = {}
+    for claim in claims:
+        for mutant in claim.mutants:
+            kinds[mutant.kind] = kinds.get(mutant.kind, 0) + 1
+    return {"declared": declared, "killed": killed, "score": score({"declared": declared, "killed": killed}),
+            "per_paper": per_paper, "per_claim": per_claim, "kinds": kinds, "survivors": survivors}
+
+
 def _decide(claim: Claim, results: list[CheckResult], problem: str) -> ClaimOutcome:
     pairs = list(zip(claim.checks, results))
     decision = combine([r for _, r in pairs], [c.role for c, _ in pairs])
@@ -389,10 +465,12 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
     }
 
 
-def results_document(run: RunResult, options: dict) -> dict:
+def results_document(run: RunResult, options: dict, mutants: RunResult | None = None,
+                     mutation: dict | None = None) -> dict:
     """The ``dqverify.results/1`` document.  Only ``generated`` and ``timing`` vary between
-    runs with the same seed; everything else is deterministic."""
-    return {
+    runs with the same seed; everything else is deterministic.  With ``mutants`` (a run of
+    :func:`run_mutants`) it also carries ``mutation`` (:func:`mutation_summary`) and ``mutants``."""
+    document = {
         "schema": RESULTS_SCHEMA,
         "generated": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "environment": environment(),
@@ -408,3 +486,8 @@ def results_document(run: RunResult, options: dict) -> dict:
         "timing": {"total_seconds": round(run.seconds, 3),
                    "claims": {o.claim.id: round(o.seconds, 3) for o in run.outcomes}},
     }
+    if mutants is not None:
+        document["mutation"] = mutation
+        document["mutants"] = [{**_outcome_record(o), "mutant_of": o.claim.mutant_of} for o in mutants.outcomes]
+        document["timing"]["mutants_seconds"] = round(mutants.seconds, 3)
+    return document

@@ -6,28 +6,18 @@ paper, the example comparison tables and the environment stamp.  The templates o
 """
 from __future__ import annotations
 
-import json
 import re
 from fractions import Fraction
-from pathlib import Path
 from typing import Any
 
+from dqverify.errors import InputError
+from dqverify.schemas import RESULTS_SCHEMA, VERDICT_MEANING, VERDICTS
+
 __all__ = [
-    "RESULTS_SCHEMA", "VERDICTS", "PAPER_TITLES", "ResultsError", "load_results", "validate_results",
+    "RESULTS_SCHEMA", "VERDICTS", "PAPER_TITLES", "ResultsError", "validate_results",
     "build_view", "pretty_lines", "format_dq",
 ]
 
-RESULTS_SCHEMA = "dqverify.results/1"
-#: Verdicts in report order (the order of ``proofs.model.Verdict``; a test keeps them in step).
-VERDICTS = ("PROVED", "CONFIRMED", "REFUTED", "INCONCLUSIVE", "VACUOUS", "NOT_CHECKED")
-VERDICT_MEANING = {
-    "PROVED": "holds symbolically or exactly for every instance in the stated scope",
-    "CONFIRMED": "holds on every sampled instance (exact or high precision), none failed",
-    "REFUTED": "a counterexample exists; it is stored and can be replayed",
-    "INCONCLUSIVE": "ran out of time or precision, or only float64 agreed",
-    "VACUOUS": "no sampled instance met the hypotheses",
-    "NOT_CHECKED": "no check yet",
-}
 PAPER_ORDER = ("axyb", "dqsys", "sdqo")
 PAPER_TITLES = {
     "axyb": 'Y. Zhang, Y. Li, R. Tao, T. Wang, "Solving dual quaternion matrix equation AX - YB = C", '
@@ -45,28 +35,11 @@ EXAMPLE_TABLES = (
 COMPONENTS = ("st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k")
 
 
-class ResultsError(ValueError):
+class ResultsError(InputError):
     """The results file is unreadable, malformed or of another schema (one-line message)."""
 
 
 # --- loading ---------------------------------------------------------------------------------------
-
-def load_results(path: str | Path) -> dict:
-    """Read and validate a results file.  Raises :class:`ResultsError` with a one-line message."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ResultsError(f"results file {path} does not exist") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ResultsError(f"cannot read results file {path}: {error}") from None
-    try:
-        document = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise ResultsError(f"results file {path} is not JSON: {error.msg} at line {error.lineno}") from None
-    validate_results(document, str(path))
-    return document
-
 
 def validate_results(document: Any, where: str = "results") -> None:
     """Check the parts of the document the report relies on."""

@@ -6,8 +6,6 @@ printed output.  ``figures(view)`` returns ``[{"name", "title", "caption", "png"
 from __future__ import annotations
 
 import io
-import json
-from pathlib import Path
 
 __all__ = ["figures", "VERDICT_COLORS", "verdict_counts_png", "example_bound_png", "handeye_png"]
 
@@ -132,8 +130,8 @@ def handeye_png(bench: dict) -> bytes | None:
     return _png(fig)
 
 
-def figures(view: dict, bench_file: str | Path | None = None) -> list[dict]:
-    """The report's figures as PNG bytes."""
+def figures(view: dict, bench: dict | None = None) -> list[dict]:
+    """The report's figures as PNG bytes; ``bench`` is the parsed ``bench/handeye-results.json``, if any."""
     out = [{"name": "verdicts", "title": "Verdict counts per paper",
             "caption": "Number of claims of each verdict, per paper.", "png": verdict_counts_png(view)}]
     for table in view["tables"]:
@@ -145,15 +143,14 @@ def figures(view: dict, bench_file: str | Path | None = None) -> list[dict]:
                                "exact solution under the input rounding plus 0.005 for the output rounding "
                                "(line). Red bars lie outside the bound.",
                     "png": example_bound_png(table)})
-    if bench_file is not None and Path(bench_file).is_file():
+    if isinstance(bench, dict):
         try:
-            bench = json.loads(Path(bench_file).read_text(encoding="utf-8"))
-            png = handeye_png(bench) if isinstance(bench, dict) else None
-        except (OSError, ValueError, TypeError, KeyError):
+            png = handeye_png(bench)
+        except (ValueError, TypeError, KeyError):
             png = None
         if png:
             out.append({"name": "handeye", "title": "Hand-eye calibration benchmark",
-                        "caption": f"From {Path(bench_file).name} (schema {bench.get('schema', '?')}): mean "
+                        "caption": f"From the hand-eye benchmark (schema {bench.get('schema', '?')}): mean "
                                    "rotation and translation errors against ground truth over the noisy "
                                    "synthetic seeds.", "png": png})
     return out

@@ -24,13 +24,11 @@ from urllib.parse import quote
 from jinja2 import Environment, FileSystemLoader, StrictUndefined, select_autoescape
 from markupsafe import Markup
 
-from proofs.files import write_bytes_atomic
-
 from .mathml import statement_html, statement_tex, tex_escape
 from .model import build_view, pretty_lines
 from .plots import VERDICT_COLORS, figures
 
-__all__ = ["render_html", "render_tex", "compile_pdf", "write_report", "PdfError", "FORMATS", "FIGURE_DIR"]
+__all__ = ["render_html", "render_tex", "compile_pdf", "render_report", "PdfError", "FORMATS", "FIGURE_DIR"]
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 FORMATS = ("html", "tex", "pdf")
@@ -57,11 +55,11 @@ def _html_env() -> Environment:
     return env
 
 
-def render_html(document: dict, *, bench_file: str | Path | None = None, figs: list | None = None) -> str:
+def render_html(document: dict, *, bench: dict | None = None, figs: list | None = None) -> str:
     """The HTML report (a single offline file)."""
     failures: list[str] = []
     view = build_view(document)
-    figs = figures(view, bench_file) if figs is None else figs
+    figs = figures(view, bench) if figs is None else figs
     env = _html_env()
     env.filters["statement"] = lambda s: statement_html(s, failures)
     images = [dict(f, uri="data:image/png;base64," + base64.b64encode(f["png"]).decode("ascii")) for f in figs]
@@ -138,10 +136,10 @@ def _tex_env() -> Environment:
 
 
 def render_tex(document: dict, *, figure_dir: str = FIGURE_DIR, figs: list | None = None,
-               bench_file: str | Path | None = None) -> str:
+               bench: dict | None = None) -> str:
     """The LaTeX report.  Figures are referenced as ``<figure_dir>/<name>.png``."""
     view = build_view(document)
-    figs = figures(view, bench_file) if figs is None else figs
+    figs = figures(view, bench) if figs is None else figs
     colors = {k: "%.3f,%.3f,%.3f" % tuple(int(v[i:i + 2], 16) / 255 for i in (1, 3, 5)) for k, v in VERDICT_COLORS.items()}
     files = [dict(f, path=f"{figure_dir}/{f['name']}.png") for f in figs]
     return _tex_env().get_template("report.tex.j2").render(
@@ -192,30 +190,21 @@ def compile_pdf(tex: str, figs: list[dict], *, figure_dir: str = FIGURE_DIR, tim
         return pdf.read_bytes()
 
 
-def write_report(document: dict, out: str | Path, formats=FORMATS, *,
-                 bench_file: str | Path | None = None) -> dict[str, Path]:
-    """Write ``out/report.{html,tex,pdf}`` (those in ``formats``) and the figures of the .tex in
-    ``out/figures/``.  Every file is written to a temporary name and renamed into place; the PDF
-    is compiled before anything is renamed, so a failing pdflatex leaves the old files alone."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+def render_report(document: dict, formats=FORMATS, *, bench: dict | None = None) -> dict[str, bytes]:
+    """The report files of ``document`` as ``{relative name: bytes}``: ``report.{html,tex,pdf}``
+    (those in ``formats``) and, with the .tex, its figures under ``figures/``.  Nothing is written
+    here: the PDF is compiled in a private temporary directory, and the caller writes the files."""
     view = build_view(document)
-    figs = figures(view, bench_file)
-    pending: dict[str, bytes] = {}
+    figs = figures(view, bench)
+    files: dict[str, bytes] = {}
     if "html" in formats:
-        pending["report.html"] = render_html(document, figs=figs).encode("utf-8")
+        files["report.html"] = render_html(document, figs=figs).encode("utf-8")
     if "tex" in formats or "pdf" in formats:
         tex = render_tex(document, figs=figs)
         if "pdf" in formats:
-            pending["report.pdf"] = compile_pdf(tex, figs)
+            files["report.pdf"] = compile_pdf(tex, figs)
         if "tex" in formats:
-            pending["report.tex"] = tex.encode("utf-8")
+            files["report.tex"] = tex.encode("utf-8")
             for fig in figs:
-                pending[f"{FIGURE_DIR}/{fig['name']}.png"] = fig["png"]
-    written = {}
-    for name, data in pending.items():
-        target = out / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        write_bytes_atomic(target, data)
-        written[name] = target
-    return written
+                files[f"{FIGURE_DIR}/{fig['name']}.png"] = fig["png"]
+    return files

@@ -3,10 +3,10 @@
 Quaternion and dual quaternion matrices are immutable values built from real
 ``sympy.ImmutableMatrix`` components; conventions come from :mod:`numeric.conventions`.
 """
-from symbolic.axyb import stacked_unknowns, theorem_35_matrices, theorem_36_matrices
-from symbolic.dualquaternion import DualQuaternionMatrix
-from symbolic.quaternion import QuaternionMatrix, hamilton_product, unit_quaternion
-from symbolic.structures import (
+from dqverify.symbolic.axyb import stacked_unknowns, theorem_35_matrices, theorem_36_matrices
+from dqverify.symbolic.dualquaternion import DualQuaternionMatrix
+from dqverify.symbolic.quaternion import QuaternionMatrix, hamilton_product, unit_quaternion
+from dqverify.symbolic.structures import (
     H1,
     H2,
     H_D,

@@ -4,7 +4,7 @@ Independent of :mod:`numeric.axyb`: here ``N1``, ``N2``, ``N3`` are explicit sig
 multiplied in, exactly as printed, and ``H_D`` comes from the ``H1``/``H2`` blocks of
 Lemma 3.2 (the numeric layer builds ``H_D`` from the map and applies signs by rows).
 
->>> from symbolic.dualquaternion import DualQuaternionMatrix as DQ
+>>> from dqverify.symbolic.dualquaternion import DualQuaternionMatrix as DQ
 >>> A, B = DQ.generic("a", 1, 1), DQ.generic("b", 1, 1)
 >>> theorem_35_matrices(A, B, "printed")[1].shape
 (8, 8)

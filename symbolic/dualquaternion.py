@@ -6,7 +6,7 @@ Definition 2.1, and ``psi_c`` is its first block column.
 
 >>> X = DualQuaternionMatrix.generic("x", 1, 2)
 >>> Z = DualQuaternionMatrix.generic("z", 2, 1)
->>> from symbolic.structures import is_zero_matrix
+>>> from dqverify.symbolic.structures import is_zero_matrix
 >>> is_zero_matrix(X.psi() * Z.psi() - (X @ Z).psi())          # Proposition 2.2 (1)
 True
 >>> is_zero_matrix(X.psi() * Z.psi_c() - (X @ Z).psi_c())      # Proposition 2.2 (2)
@@ -19,8 +19,8 @@ from typing import Any, Iterable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
-from numeric.conventions import ETA_UNITS
-from symbolic.quaternion import QuaternionMatrix, _as_real_scalar, _lcm, unit_quaternion
+from dqverify.conventions import ETA_UNITS
+from dqverify.symbolic.quaternion import QuaternionMatrix, _as_real_scalar, _lcm, unit_quaternion
 
 __all__ = ["DualQuaternionMatrix"]
 

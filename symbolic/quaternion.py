@@ -11,7 +11,7 @@ layer uses the table, and the two implementations are cross-checked in the tests
 >>> Q = QuaternionMatrix.generic("q", 2, 2)
 >>> ((P @ Q).H).equals(Q.H @ P.H)
 True
->>> from symbolic.structures import is_zero_matrix
+>>> from dqverify.symbolic.structures import is_zero_matrix
 >>> is_zero_matrix(P.real_representation() * Q.real_representation()
 ...                - (P @ Q).real_representation())
 True
@@ -24,7 +24,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
-from numeric.conventions import CONJUGATION_SIGNS_Q, ETA_UNITS, PSI_PRINTED_PATTERN
+from dqverify.conventions import CONJUGATION_SIGNS_Q, ETA_UNITS, PSI_PRINTED_PATTERN
 
 __all__ = ["QuaternionMatrix", "hamilton_product", "unit_quaternion"]
 

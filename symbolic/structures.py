@@ -3,7 +3,7 @@
 All results are ``sympy.ImmutableMatrix``.  ``vec_r`` of a real matrix is the row-major
 stacking into a column (``V_r`` of paper axyb, Definition 2.6, for real matrices).
 
->>> from symbolic.dualquaternion import DualQuaternionMatrix
+>>> from dqverify.symbolic.dualquaternion import DualQuaternionMatrix
 >>> X = DualQuaternionMatrix.generic("x", 2, 1)
 >>> is_zero_matrix(X.conjugate().psi_c() - conjugation_sign_matrix(2) * X.psi_c())
 True
@@ -17,7 +17,7 @@ from typing import Any, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
-from numeric.conventions import CONJUGATION_SIGNS_DQ
+from dqverify.conventions import CONJUGATION_SIGNS_DQ
 
 __all__ = [
     "N1_PRINTED_SIGNS",
@@ -178,7 +178,7 @@ def H_D(n: int) -> ImmutableMatrix:
     ``psi^c(V_r(X)) = H_D(n) * hermitian_hat(X)``.  (The OCR of Theorem 3.4 is garbled; this
     is the reading used.)  Shape ``8n^2 x (4n^2 - 2n)``.
 
-    >>> from symbolic.dualquaternion import DualQuaternionMatrix
+    >>> from dqverify.symbolic.dualquaternion import DualQuaternionMatrix
     >>> X = DualQuaternionMatrix.generic_hermitian("h", 2)
     >>> is_zero_matrix(X.V_r().psi_c() - H_D(2) * hermitian_hat(X))
     True

@@ -1,5 +1,25 @@
-"""Shared test setup: a derandomized, bounded Hypothesis profile for CI."""
+"""Shared test setup: a derandomized, bounded Hypothesis profile for CI, and one import name.
+
+pytest puts the checkout on ``sys.path``, where the folders ``symbolic/``, ``numeric/``, ... would
+import as top-level packages: a second copy of the code under another name.  The finder below
+refuses them, so every test (and every doctest) uses the installed ``dqverify.*`` names only.
+"""
+import importlib.abc
+import sys
+
 from hypothesis import HealthCheck, settings
+
+FOLDER_NAMES = frozenset({"symbolic", "numeric", "proofs", "reports", "cli"})
+
+
+class _OnlyDqverify(importlib.abc.MetaPathFinder):
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname.partition(".")[0] in FOLDER_NAMES:
+            raise ImportError(f"import dqverify.{fullname}, not the folder name {fullname!r} (one import name)")
+        return None
+
+
+sys.meta_path.insert(0, _OnlyDqverify())
 
 settings.register_profile(
     "ci",

@@ -1,6 +1,6 @@
 """Dual quaternion arithmetic written out by hand over Fractions, for reference values in tests.
 
-Independent of numeric.conventions and of the project's matrix types: matrices are nested lists
+Independent of dqverify.conventions and of the project's matrix types: matrices are nested lists
 [row][col][8 Fractions] in the component order [st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k].
 """
 from __future__ import annotations

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from numeric import EXACT, DQMatrix, QMatrix
+from dqverify.numeric import EXACT, DQMatrix, QMatrix
 
 small_ints = st.integers(min_value=-3, max_value=3)
 

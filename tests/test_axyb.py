@@ -9,9 +9,9 @@ import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from numeric import EXACT, FLOAT64, DQMatrix, ball_tier, mp_tier, to_fraction
-from numeric.agreement import agreement_digits
-from numeric.axyb import (
+from dqverify.numeric import EXACT, FLOAT64, DQMatrix, ball_tier, mp_tier, to_fraction
+from dqverify.numeric.agreement import agreement_digits
+from dqverify.numeric.axyb import (
     brute_force_matrix,
     coefficient_matrix,
     general_solution,
@@ -21,8 +21,8 @@ from numeric.axyb import (
     solve_axyb,
     solve_axyb_hermitian,
 )
-from numeric.sensitivity import certified_perturbation_bound
-from proofs.bruteforce import hermitian_ground_truth, solution_set
+from dqverify.numeric.sensitivity import certified_perturbation_bound
+from dqverify.proofs.bruteforce import hermitian_ground_truth, solution_set
 from tests.tiers_support import assert_matches_exact
 
 

@@ -15,9 +15,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from numeric import EXACT, FLOAT64, DQMatrix, QMatrix, mp_tier
-from numeric.axyb import brute_force_matrix, rhs_vector, solve_axyb, solve_axyb_hermitian
-from numeric.axyb_structured import solve_axyb_structured
+from dqverify.numeric import FLOAT64, DQMatrix, QMatrix, mp_tier
+from dqverify.numeric.axyb import brute_force_matrix, rhs_vector, solve_axyb, solve_axyb_hermitian
+from dqverify.numeric.axyb_structured import solve_axyb_structured
 
 TOL = 1e-10
 

@@ -9,15 +9,16 @@ from dataclasses import replace
 
 import pytest
 
-from proofs import cli
-from proofs.model import Verdict
-from proofs.registry import Registry, default_registry
+from dqverify.cli import claims as cli_claims
+from dqverify.cli.main import main as cli_main
+from dqverify.proofs.model import Verdict
+from dqverify.proofs.registry import Registry, default_registry
 
 FAST = ["--claim", "axyb:thm2.3", "--claim", "axyb:lem2.9", "--claim", "axyb:lem2.5", "--quick"]
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "proofs.cli", *args], capture_output=True, text=True, timeout=600)
+    return subprocess.run([sys.executable, "-m", "dqverify", *args], capture_output=True, text=True, timeout=600)
 
 
 def test_list_shows_ids_and_expected_verdicts():
@@ -96,9 +97,9 @@ def test_a_changed_verdict_exits_1(monkeypatch, tmp_path, capsys):
     """Record a wrong expectation for one claim: check must exit 1 and name the claim."""
     registry = default_registry()
     claims = tuple(replace(c, expected=Verdict.REFUTED) if c.id == "axyb:thm2.3" else c for c in registry.claims)
-    monkeypatch.setattr(cli, "default_registry", lambda: Registry(claims))
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: Registry(claims))
     junit = tmp_path / "j.xml"
-    code = cli.main(["check", "--claim", "axyb:thm2.3", "--quick", "--no-progress", "--junit", str(junit)])
+    code = cli_main(["check", "--claim", "axyb:thm2.3", "--quick", "--no-progress", "--junit", str(junit)])
     assert code == 1
     assert "axyb:thm2.3" in capsys.readouterr().out
     root = ET.parse(junit).getroot()
@@ -109,7 +110,7 @@ def test_a_changed_verdict_exits_1(monkeypatch, tmp_path, capsys):
 def test_the_whole_axyb_paper_quick_is_as_expected(tmp_path):
     """Every registered axyb claim decides as recorded (quick scope), in-process."""
     results = tmp_path / "axyb.json"
-    assert cli.main(["check", "--paper", "axyb", "--quick", "--no-progress", "--json", str(results)]) == 0
+    assert cli_main(["check", "--paper", "axyb", "--quick", "--no-progress", "--json", str(results)]) == 0
     document = json.loads(results.read_text())
     records = document["claims"]
     assert all(c["verdict"] != "NOT_CHECKED" for c in records), "every axyb statement is decided"

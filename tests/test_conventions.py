@@ -1,7 +1,7 @@
 """The conventions module: the i, j, k table is the quaternion algebra."""
 import itertools
 
-from numeric.conventions import (
+from dqverify.conventions import (
     COMPONENTS,
     CONJUGATION_SIGNS_DQ,
     PSI_PRINTED_PATTERN,

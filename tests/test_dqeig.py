@@ -17,11 +17,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from numeric import EXACT, FLOAT64, DQMatrix, QMatrix, mp_tier
-from numeric.dqeig import exact_hermitian_instance, hermitian_eig, perturbation_check
-from numeric.dual import DualNumber
-from numeric.qlinalg import quaternion_pinv
-from numeric.tiers import to_fraction
+from dqverify.numeric import EXACT, FLOAT64, DQMatrix, QMatrix, mp_tier
+from dqverify.numeric.dqeig import exact_hermitian_instance, hermitian_eig, perturbation_check
+from dqverify.numeric.dual import DualNumber
+from dqverify.numeric.qlinalg import quaternion_pinv
+from dqverify.numeric.tiers import to_fraction
 
 CASES = [  # (n, multiplicities, dual parts group by group, standard values)
     (3, (2, 1), [Fraction(1, 2), -2, 3], [2, -1]),

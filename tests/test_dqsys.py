@@ -6,9 +6,9 @@ import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from numeric import EXACT, DQMatrix, QMatrix
-from numeric.dqsys import L, R, corollary33, corollary34, corollary35, pinv, system_matrix, theorem32
-from proofs.dqsys_instances import SYSTEM_KINDS, low_rank_q, system_instance
+from dqverify.numeric import EXACT, DQMatrix, QMatrix
+from dqverify.numeric.dqsys import L, R, corollary33, corollary34, corollary35, pinv, system_matrix, theorem32
+from dqverify.proofs.papers.dqsys.instances import SYSTEM_KINDS, low_rank_q, system_instance
 
 seeds = st.integers(0, 2**32 - 1)
 

@@ -16,7 +16,7 @@ import sympy
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from numeric.dqfunctions import (
+from dqverify.numeric.dqfunctions import (
     DualQuaternion,
     axis_angle,
     dot,
@@ -27,7 +27,7 @@ from numeric.dqfunctions import (
     rotation_quaternion,
     two_norm,
 )
-from numeric.dual import DualNumber, scalar_sqrt
+from dqverify.numeric.dual import DualNumber, scalar_sqrt
 
 fractions = st.fractions(min_value=-5, max_value=5, max_denominator=6)
 small = st.integers(-3, 3)

@@ -19,11 +19,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from numeric.handeye import (
+from dqverify.numeric.handeye import (
     DegenerateMotionError, dq_mul, homogeneous, homogeneous_to_dq, invert, paper_formulation_determines_dual_part,
-    relative_motions, rotation_angle_deg, rotation_from_quat, rotation_matrix, solve_axxb, solve_axyb,
+    rotation_angle_deg, rotation_from_quat, rotation_matrix, solve_handeye_axxb, solve_handeye_axyb,
 )
-from numeric import handeye_data as hd
+from dqverify.numeric import handeye_data as hd
 
 import cv2  # noqa: E402  (the test extra installs opencv-python-headless; a missing one must fail)
 
@@ -31,7 +31,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
 import handeye as bench  # noqa: E402  (bench/handeye.py: synthetic data and OpenCV wrappers)
 
 DATA = hd.DATA_ROOT
-needs_data = pytest.mark.skipif(not DATA.is_dir(), reason="../shared/handeye-data not present")
+# The data ship in the repository (data/handeye/): a missing copy is a failure, not a skip.
+needs_data = pytest.mark.usefixtures("handeye_data_present")
+
+
+@pytest.fixture
+def handeye_data_present():
+    assert DATA.is_dir(), f"hand-eye data missing at {DATA} (shipped in data/handeye/)"
 
 
 def rot_err(M, T):
@@ -61,7 +67,7 @@ def test_dq_conversion_is_homomorphism_and_unit():
 def test_axxb_noise_free_recovers_X(seed):
     ps = bench.synthetic_poseset(seed, n=8)
     A, B = ps.motions()
-    r = solve_axxb(A, B)
+    r = solve_handeye_axxb(A, B)
     X = ps.truth["cam2gripper"]
     assert np.abs(r.X - X).max() < 1e-9
     assert r.rotation_rms_deg < 1e-9 and r.translation_rms < 1e-9
@@ -72,7 +78,7 @@ def test_axxb_noise_free_recovers_X(seed):
 def test_axyb_noise_free_recovers_X_and_Y(seed):
     ps = bench.synthetic_poseset(seed, n=8)
     A, B = ps.axyb()
-    r = solve_axyb(A, B)
+    r = solve_handeye_axyb(A, B)
     assert np.abs(r.X - ps.truth["base2world"]).max() < 1e-9
     assert np.abs(r.Y - ps.truth["gripper2cam"]).max() < 1e-9
 
@@ -80,8 +86,8 @@ def test_axyb_noise_free_recovers_X_and_Y(seed):
 @pytest.mark.parametrize("stage2", ["dual", "translation"])
 def test_both_stage2_forms_exact_on_noise_free(stage2):
     ps = bench.synthetic_poseset(7, n=6)
-    assert np.abs(solve_axxb(*ps.motions(), stage2=stage2).X - ps.truth["cam2gripper"]).max() < 1e-9
-    r = solve_axyb(*ps.axyb(), stage2=stage2)
+    assert np.abs(solve_handeye_axxb(*ps.motions(), stage2=stage2).X - ps.truth["cam2gripper"]).max() < 1e-9
+    r = solve_handeye_axyb(*ps.axyb(), stage2=stage2)
     assert np.abs(r.Y - ps.truth["gripper2cam"]).max() < 1e-9
 
 
@@ -89,7 +95,7 @@ def test_both_stage2_forms_exact_on_noise_free(stage2):
 def test_opencv_hand_eye_agrees_on_noise_free(method):
     """Pins the convention mapping: gripper2base = hand, target2cam = eye, cam2gripper = X."""
     ps = bench.synthetic_poseset(8, n=8)
-    ours = solve_axxb(*ps.motions()).X
+    ours = solve_handeye_axxb(*ps.motions()).X
     theirs = bench.opencv_hand_eye(ps, bench.HAND_EYE_METHODS[method])
     assert np.abs(ours - theirs).max() < 1e-6
 
@@ -97,7 +103,7 @@ def test_opencv_hand_eye_agrees_on_noise_free(method):
 @pytest.mark.parametrize("method", ["SHAH", "LI"])
 def test_opencv_robot_world_agrees_on_noise_free(method):
     ps = bench.synthetic_poseset(9, n=8)
-    r = solve_axyb(*ps.axyb())
+    r = solve_handeye_axyb(*ps.axyb())
     X, Y = bench.opencv_rwhe(ps, bench.RWHE_METHODS[method])
     assert np.abs(r.X - X).max() < 1e-6 and np.abs(r.Y - Y).max() < 1e-6
 
@@ -114,13 +120,13 @@ def _mean_errors(model):
         ps = bench.synthetic_poseset(seed, rot_deg=0.2, trans=0.002)
         if model == "axxb":
             T = ps.truth["cam2gripper"]
-            cands = {"ours": solve_axxb(*ps.motions()).X}
+            cands = {"ours": solve_handeye_axxb(*ps.motions()).X}
             cands.update({m: bench.opencv_hand_eye(ps, c) for m, c in bench.HAND_EYE_METHODS.items()})
             for k, X in cands.items():
                 errs.setdefault(k, []).append((rot_err(X, T), trans_err(X, T)))
         else:
             tX, tY = ps.truth["base2world"], ps.truth["gripper2cam"]
-            r = solve_axyb(*ps.axyb())
+            r = solve_handeye_axyb(*ps.axyb())
             cands = {"ours": (r.X, r.Y)}
             cands.update({m: bench.opencv_rwhe(ps, c) for m, c in bench.RWHE_METHODS.items()})
             for k, (X, Y) in cands.items():
@@ -151,15 +157,15 @@ def _scale(T, s):
 def test_translation_unit_invariance(seed):
     ps = bench.synthetic_poseset(seed, rot_deg=0.3, trans=0.003)
     A, B = ps.motions()
-    r_m = solve_axxb(A, B)
-    r_mm = solve_axxb([_scale(a, 1000) for a in A], [_scale(b, 1000) for b in B])
+    r_m = solve_handeye_axxb(A, B)
+    r_mm = solve_handeye_axxb([_scale(a, 1000) for a in A], [_scale(b, 1000) for b in B])
     assert np.abs(r_mm.X[:3, :3] - r_m.X[:3, :3]).max() < 1e-12
     assert np.abs(r_mm.X[:3, 3] - 1000 * r_m.X[:3, 3]).max() < 1e-9 * 1000
     assert abs(r_mm.rotation_rms_deg - r_m.rotation_rms_deg) < 1e-9
     assert abs(r_mm.translation_rms - 1000 * r_m.translation_rms) < 1e-6
     Aa, Ba = ps.axyb()
-    y_m = solve_axyb(Aa, Ba)
-    y_mm = solve_axyb([_scale(a, 1000) for a in Aa], [_scale(b, 1000) for b in Ba])
+    y_m = solve_handeye_axyb(Aa, Ba)
+    y_mm = solve_handeye_axyb([_scale(a, 1000) for a in Aa], [_scale(b, 1000) for b in Ba])
     assert np.abs(y_mm.Y[:3, :3] - y_m.Y[:3, :3]).max() < 1e-12
     assert np.abs(y_mm.Y[:3, 3] - 1000 * y_m.Y[:3, 3]).max() < 1e-9 * 1000
     assert np.abs(y_mm.X[:3, 3] - 1000 * y_m.X[:3, 3]).max() < 1e-9 * 1000
@@ -170,7 +176,7 @@ def test_quaternion_sign_flips_do_not_change_result(model):
     rng = np.random.default_rng(31)
     ps = bench.synthetic_poseset(32, rot_deg=0.3, trans=0.003)
     A, B = ps.motions() if model == "axxb" else ps.axyb()
-    solve = solve_axxb if model == "axxb" else solve_axyb
+    solve = solve_handeye_axxb if model == "axxb" else solve_handeye_axyb
     a = [homogeneous_to_dq(T) for T in A]
     b = [homogeneous_to_dq(T) for T in B]
     ref = solve(a, b)
@@ -196,11 +202,11 @@ def test_near_180_degree_rotations_with_noise():
         Bk = invert(X) @ Ak @ X
         A.append(bench.perturb(rng, Ak, 0.3, 0.001))
         B.append(bench.perturb(rng, Bk, 0.3, 0.001))
-    r = solve_axxb(A, B)
+    r = solve_handeye_axxb(A, B)
     assert rot_err(r.X, X) < 0.2                     # observed 0.125 deg
     # The scalar-part rule alone (one pass: all s_i = +1 here) is spoiled by one pair whose noisy
     # scalar parts straddle 0; the re-signing pass flips it and halves the error (0.252 -> 0.125 deg).
-    from numeric.handeye import _axxb_stage1
+    from dqverify.numeric.handeye import _axxb_stage1
     a = np.array([homogeneous_to_dq(T) for T in A])
     b = np.array([homogeneous_to_dq(T) for T in B])
     q_naive, _, _, _ = _axxb_stage1(a, b, max_iter=1)
@@ -230,19 +236,19 @@ def _single_axis(n=5, seed=52):
 def test_degenerate_pure_translations():
     A, B, _ = _pure_translations()
     with pytest.raises(DegenerateMotionError, match="pure translations"):
-        solve_axxb(A, B)
+        solve_handeye_axxb(A, B)
 
 
 def test_degenerate_single_axis():
     A, B, _ = _single_axis()
     with pytest.raises(DegenerateMotionError, match="single rotation axis"):
-        solve_axxb(A, B)
+        solve_handeye_axxb(A, B)
 
 
 def test_degenerate_one_motion():
     A, B, _ = _single_axis(n=1)
     with pytest.raises(DegenerateMotionError, match="at least 2 motion pairs"):
-        solve_axxb(A, B)
+        solve_handeye_axxb(A, B)
     assert issubclass(DegenerateMotionError, ValueError)
 
 
@@ -252,13 +258,13 @@ def test_degenerate_axyb():
     R0 = rotation_from_quat(rng.standard_normal(4))
     Bt = [homogeneous(R0, rng.standard_normal(3)) for _ in range(5)]
     with pytest.raises(DegenerateMotionError, match="pure translations"):
-        solve_axyb([Y @ b @ invert(Xw) for b in Bt], Bt)
+        solve_handeye_axyb([Y @ b @ invert(Xw) for b in Bt], Bt)
     axis = rng.standard_normal(3)
     Ba = [homogeneous(rotation_matrix(axis, rng.uniform(0, 3)), rng.standard_normal(3)) for _ in range(5)]
     with pytest.raises(DegenerateMotionError, match="single rotation axis"):
-        solve_axyb([Y @ b @ invert(Xw) for b in Ba], Ba)
+        solve_handeye_axyb([Y @ b @ invert(Xw) for b in Ba], Ba)
     with pytest.raises(DegenerateMotionError, match="at least 3 poses"):
-        solve_axyb(Ba[:2], Ba[:2])
+        solve_handeye_axyb(Ba[:2], Ba[:2])
 
 
 # --- the paper's formulation (28) as printed ---------------------------------------------------------
@@ -299,9 +305,9 @@ def test_opencv_regression_known_answer():
     A, B = ps.motions()
     angles = sorted(rotation_angle_deg(a) for a in A)
     assert max(angles) > 175                      # the quaternion-sign edge case is present
-    r = solve_axxb(A, B)
+    r = solve_handeye_axxb(A, B)
     assert np.abs(r.X - ps.truth["cam2gripper"]).max() < 1e-9
-    r2 = solve_axyb(*ps.axyb())
+    r2 = solve_handeye_axyb(*ps.axyb())
     assert r2.rotation_rms_deg < 1e-9 and r2.translation_rms < 1e-9
     assert np.abs(invert(r2.Y) - ps.truth["cam2gripper"]).max() < 1e-9
 
@@ -315,11 +321,11 @@ def test_tabb_against_published():
     Xp, Zp = ps.truth["base2world"], ps.truth["gripper2cam"]
     pub = np.mean([rotation_angle_deg((a @ Xp)[:3, :3].T @ (Zp @ b)[:3, :3]) for a, b in zip(Aa, Ba)])
     assert abs(pub - 0.3878) < 1e-3
-    r = solve_axyb(Aa, Ba)
+    r = solve_handeye_axyb(Aa, Ba)
     assert rot_err(r.X, Xp) < 0.6 and rot_err(r.Y, Zp) < 0.6
     assert trans_err(r.X, Xp) < 40 and trans_err(r.Y, Zp) < 40
     assert np.mean(r.rotation_residuals_deg) <= pub + 0.05
-    rx = solve_axxb(*ps.motions())
+    rx = solve_handeye_axxb(*ps.motions())
     assert rot_err(rx.X, ps.truth["cam2gripper"]) < 0.6 and trans_err(rx.X, ps.truth["cam2gripper"]) < 40
 
 
@@ -328,7 +334,7 @@ def test_ethz_alignment_and_solution():
     ps = hd.load_ethz()
     assert abs(ps.truth["time_offset_s"] - (-0.02)) <= 0.01 + 1e-9     # README: -0.02 s
     assert len(ps.pairs) > 50
-    r = solve_axxb(*ps.motions())
+    r = solve_handeye_axxb(*ps.motions())
     from scipy.spatial.transform import Rotation
     q = Rotation.from_matrix(r.X[:3, :3]).as_quat()                     # (x, y, z, w)
     ref = np.array([0.607, -0.372, 0.366, -0.599])                      # README
@@ -345,7 +351,7 @@ def test_ethz_wrong_convention_is_inconsistent():
     t_e, eye = hd.read_pose_csv(next((DATA / "ethz-asl-robot-arm-real").glob("*target_ir.csv")))
     wrong = hd.ethz_poseset(t_h, hand, t_e, [invert(T) for T in eye], offset=-0.02)
     right = hd.ethz_poseset(t_h, hand, t_e, eye, offset=-0.02)
-    assert solve_axxb(*wrong.motions()).rotation_rms_deg > 5 * solve_axxb(*right.motions()).rotation_rms_deg
+    assert solve_handeye_axxb(*wrong.motions()).rotation_rms_deg > 5 * solve_handeye_axxb(*right.motions()).rotation_rms_deg
 
 
 def test_slerp_alignment_on_synthetic_stream():
@@ -367,13 +373,13 @@ def test_slerp_alignment_on_synthetic_stream():
     off, _ = hd.estimate_time_offset(t_h, hand, t_e, [invert(T) for T in eye_w], grid=grid)
     assert abs(off - (-shift)) <= 0.005 + 1e-9
     ps = hd.ethz_poseset(t_h, hand, t_e, eye_w, offset=-shift)
-    assert rot_err(solve_axxb(*ps.motions()).X, X) < 0.05
+    assert rot_err(solve_handeye_axxb(*ps.motions()).X, X) < 0.05
 
 
 # --- command line ------------------------------------------------------------------------------------
 
 def _parser():
-    from proofs.handeye_cli import add_handeye_parser
+    from dqverify.cli.handeye import add_parser as add_handeye_parser
     p = argparse.ArgumentParser(prog="dqverify")
     add_handeye_parser(p.add_subparsers(dest="command"))
     return p
@@ -381,7 +387,7 @@ def _parser():
 
 @needs_data
 def test_cli_opencv_poses_writes_json(tmp_path, capsys):
-    from proofs.handeye_cli import run_handeye
+    from dqverify.cli.handeye import run as run_handeye
     poses = DATA / "opencv-regression-24871" / "poses.json"
     out = tmp_path / "he.json"
     code = run_handeye(_parser().parse_args(["handeye", "--robot", str(poses), "--camera", str(poses),
@@ -416,8 +422,8 @@ def _tabb_files(tmp_path, n_robot, n_cam):
 
 @needs_data
 def test_cli_bad_inputs(tmp_path):
-    from proofs.errors import UsageError
-    from proofs.handeye_cli import run_handeye
+    from dqverify.cli.errors import UsageError
+    from dqverify.cli.handeye import run as run_handeye
     poses = DATA / "opencv-regression-24871" / "poses.json"
 
     def run(*argv):

@@ -6,10 +6,10 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from numeric import EXACT, DQMatrix
-from proofs.checks import SymbolicCase, sampled_check, symbolic_identity_check
-from proofs.model import CheckContext, CheckResult, Verdict, combine, combine_parts
-from symbolic import DualQuaternionMatrix as SDQ
+from dqverify.numeric import EXACT, DQMatrix
+from dqverify.proofs.checks import SymbolicCase, sampled_check, symbolic_identity_check
+from dqverify.proofs.model import CheckContext, CheckResult, Verdict, combine, combine_parts
+from dqverify.symbolic import DualQuaternionMatrix as SDQ
 
 
 def _r(outcome, method="exact", **kw):

@@ -14,11 +14,11 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
-from numeric import EXACT, FLOAT64, DQMatrix
-from numeric.notation import (
+from dqverify.numeric import EXACT, FLOAT64, DQMatrix
+from dqverify.numeric.notation import (
     PROBLEM_SCHEMA,
     NotationError,
     format_dq_text,

@@ -1,6 +1,6 @@
 """``dqverify oracle``: export a corpus, validate it, grade candidates right and wrong, bad input.
 
-The commands run in-process through :func:`proofs.oracle_cli.main` (the same parser and
+The commands run in-process through :func:`dqverify.cli.main.main` (the same parser and
 ``run_oracle`` that ``dqverify oracle`` wires in); one subprocess checks that bad input gives one
 line on stderr and no traceback.  The exact outputs are re-checked here by exact dual quaternion
 products, independently of the solvers that produced them.
@@ -24,11 +24,12 @@ import numpy as np
 import pytest
 import scipy.io
 
-from numeric import oracle
-from numeric.axyb import brute_force_matrix, unknowns_from_vector
-from numeric.matrices import DQMatrix
-from numeric.tiers import EXACT, FLOAT64
-from proofs import oracle_cli
+from dqverify.numeric import oracle
+from dqverify.numeric.axyb import brute_force_matrix, unknowns_from_vector
+from dqverify.numeric.matrices import DQMatrix
+from dqverify.numeric.tiers import EXACT, FLOAT64
+from dqverify.cli import oracle as oracle_cli
+from dqverify.cli.main import main as cli_main
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA_DOC = ROOT / "docs" / "oracle-vectors.schema.json"
@@ -37,7 +38,7 @@ SCHEMA_DOC = ROOT / "docs" / "oracle-vectors.schema.json"
 def run(*argv: str) -> tuple[int, str, str]:
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
-        code = oracle_cli.main([str(a) for a in argv])
+        code = cli_main(["oracle", *[str(a) for a in argv]])
     return code, out.getvalue(), err.getvalue()
 
 
@@ -327,7 +328,7 @@ def test_reexport_over_an_older_corpus(tmp_path):
 
 
 def test_subprocess_bad_input_one_line(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "proofs.oracle_cli", "verify", str(tmp_path / "none"), str(tmp_path)],
+    proc = subprocess.run([sys.executable, "-m", "dqverify", "oracle", "verify", str(tmp_path / "none"), str(tmp_path)],
                           cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr

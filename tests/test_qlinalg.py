@@ -6,7 +6,7 @@ import pytest
 import sympy
 from hypothesis import given
 
-from numeric import EXACT, QMatrix, penrose_residuals, quaternion_pinv, quaternion_rank
+from dqverify.numeric import EXACT, QMatrix, penrose_residuals, quaternion_pinv, quaternion_rank
 from tests.strategies import quaternion_matrices, rank_deficient_quaternion
 from tests.tiers_support import TIER_IDS, TIERS, assert_matches_exact
 
@@ -67,7 +67,7 @@ def test_exact_pinv_four_penrose_equations(A):
 
 @given(rank_deficient_quaternion(max_size=3))
 def test_float64_pinv_agrees_with_exact_on_rank_deficient(case):
-    from numeric import FLOAT64
+    from dqverify.numeric import FLOAT64
 
     A, _ = case
     exact = quaternion_pinv(A)

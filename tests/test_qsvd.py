@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from numeric import EXACT, FLOAT64, QMatrix
-from numeric.qsvd import complex_columns, from_complex_columns, j_partner, quaternion_svd, unitary_defect
+from dqverify.numeric import EXACT, FLOAT64, QMatrix
+from dqverify.numeric.qsvd import complex_columns, from_complex_columns, j_partner, quaternion_svd, unitary_defect
 
 TOL = 1e-13
 

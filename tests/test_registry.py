@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from proofs.model import Verdict
-from proofs.registry import PAPERS, Registry, default_registry
+from dqverify.proofs.model import Verdict
+from dqverify.proofs.registry import PAPERS, Registry, default_registry
 
 ID_PATTERN = re.compile(r"^(axyb|dqsys|sdqo):[a-z]+[0-9]+(\.[0-9]+)*(/.+)?$")
 PAPER_FILES = {"axyb": "000_012be04306e63811.txt", "dqsys": "001_f8653595ef0559e1.txt",
@@ -95,7 +95,7 @@ def test_checks_have_known_methods_and_names():
 
 @pytest.mark.skipif(not PAPERS_DIR.is_dir(), reason=f"paper texts not found at {PAPERS_DIR}")
 def test_sdqo_citation_index_matches_the_paper_text():
-    from proofs.papers import sdqo
+    from dqverify.proofs.papers import sdqo
 
     text = (PAPERS_DIR / PAPER_FILES["sdqo"]).read_text(encoding="utf-8")
     assert sdqo.citations_in_text(text) == set(sdqo.CITATIONS)

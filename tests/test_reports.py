@@ -11,20 +11,18 @@ from __future__ import annotations
 
 import argparse
 import copy
-import io
 import json
 import shutil
-import tempfile
 from pathlib import Path
 
 import pytest
 
-from proofs.errors import UsageError
-from proofs.model import CheckContext, Verdict
-from proofs.registry import default_registry
-from proofs.report_cli import add_report_parser, run_report
-from proofs.runner import results_document, run_claims
-from reports.render import _fragment
+from dqverify.errors import InputError
+from dqverify.proofs.model import CheckContext, Verdict
+from dqverify.proofs.registry import default_registry
+from dqverify.cli.report import add_parser as add_report_parser, run as run_report
+from dqverify.proofs.runner import results_document, run_claims
+from dqverify.reports.render import _fragment
 
 CHROMIUM = "/usr/bin/chromium"
 SETUP_HINT = ("run the setup: `make report` (or `make test`) installs it; by hand: apt-get install -y "
@@ -119,7 +117,7 @@ def test_every_verdict_kind_is_covered(results_document_all_verdicts):
 
 
 def test_report_verdict_order_is_the_model_order():
-    from reports import VERDICTS
+    from dqverify.reports import VERDICTS
 
     assert VERDICTS == tuple(v.value for v in Verdict)
 
@@ -162,7 +160,7 @@ def test_html_content(built):
 
 
 def test_statements_convert_to_mathml(results_document_all_verdicts):
-    from reports import render_html
+    from dqverify.reports import render_html
 
     render_html(results_document_all_verdicts)
     assert render_html.last_math_failures == []
@@ -291,10 +289,11 @@ def test_running_the_checks_first(tmp_path, capsys):
     ('[1, 2]', "expected a JSON object"),
 ])
 def test_bad_results_are_usage_errors(tmp_path, content, message):
+    """An unusable results file is an InputError (the command line's one line and exit 2)."""
     path = tmp_path / "results.json"
     if content is not None:
         path.write_text(content, encoding="utf-8")
-    with pytest.raises(UsageError) as caught:
+    with pytest.raises(InputError) as caught:
         run_report(_args("--results", str(path), "--out", str(tmp_path / "out")))
     assert message in str(caught.value) and "\n" not in str(caught.value)
     assert not (tmp_path / "out" / "report.html").exists()
@@ -306,7 +305,7 @@ def test_bad_format_is_rejected():
 
 
 def test_pretty_printing_truncates():
-    from reports import pretty_lines
+    from dqverify.reports import pretty_lines
 
     big = [[[str(i), "0", "0", "0", "0", "0", "0", "0"] for _ in range(6)] for i in range(7)]
     lines = pretty_lines({"M": big, "q": "123456789012345678901234567890/7", "seed": 14997976007047067449})

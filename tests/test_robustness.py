@@ -9,19 +9,19 @@ import sys
 import textwrap
 import time
 import xml.etree.ElementTree as ET
-from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from proofs import cli
-from proofs.checks import sampled_check
-from proofs.junit import junit_xml
-from proofs.model import Check, CheckResult, Claim, Verdict
-from proofs.registry import Registry, default_registry
-from proofs.runner import RESULTS_SCHEMA
+from dqverify.cli import claims as cli_claims
+from dqverify.cli.main import main as cli_main
+from dqverify.proofs.checks import sampled_check
+from dqverify.proofs.junit import junit_xml
+from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
+from dqverify.proofs.registry import Registry, default_registry
+from dqverify.proofs.runner import RESULTS_SCHEMA
 
 ROOT = Path(__file__).resolve().parent.parent
 REFUTED = ["axyb:thm3.5", "dqsys:cor3.5", "sdqo:prop3.1"]
@@ -35,7 +35,7 @@ def quick_run(tmp_path_factory):
     """One quick run of three refuted claims and a proved one: results JSON and JUnit XML."""
     directory = tmp_path_factory.mktemp("run")
     results, junit = directory / "results.json", directory / "junit.xml"
-    code = cli.main(["check", *SELECTION, "--quick", "--no-progress", "--json", str(results), "--junit", str(junit)])
+    code = cli_main(["check", *SELECTION, "--quick", "--no-progress", "--json", str(results), "--junit", str(junit)])
     assert code == 0
     return results, junit
 
@@ -64,10 +64,10 @@ def _claim(claim_id, *checks, expected=Verdict.PROVED):
 def test_a_claim_over_its_budget_is_inconclusive_and_the_run_goes_on(monkeypatch, tmp_path, capsys):
     registry = _fake_registry(_claim("axyb:slow", Check("sleeps", "exact", _slow(60))),
                               _claim("axyb:fast", Check("returns", "exact", _fast)))
-    monkeypatch.setattr(cli, "default_registry", lambda: registry)
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: registry)
     results = tmp_path / "r.json"
     began = time.monotonic()
-    code = cli.main(["check", "--timeout", "1", "--no-progress", "--json", str(results)])
+    code = cli_main(["check", "--timeout", "1", "--no-progress", "--json", str(results)])
     assert time.monotonic() - began < 15
     assert code == 1                                    # the slow claim was expected PROVED
     records = {r["id"]: r for r in json.loads(results.read_text())["claims"]}
@@ -83,9 +83,9 @@ def test_a_check_that_kills_its_process_is_inconclusive(monkeypatch, tmp_path):
         os._exit(3)
     registry = _fake_registry(_claim("axyb:dies", Check("exits", "exact", dies)),
                               _claim("axyb:fast", Check("returns", "exact", _fast)))
-    monkeypatch.setattr(cli, "default_registry", lambda: registry)
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: registry)
     results = tmp_path / "r.json"
-    assert cli.main(["check", "--timeout", "5", "--no-progress", "--json", str(results)]) == 1
+    assert cli_main(["check", "--timeout", "5", "--no-progress", "--json", str(results)]) == 1
     records = {r["id"]: r for r in json.loads(results.read_text())["claims"]}
     assert records["axyb:dies"]["verdict"] == "INCONCLUSIVE"
     assert "exit code 3" in records["axyb:dies"]["reason"]
@@ -100,10 +100,10 @@ def test_parallel_jobs_keep_budgets_and_registry_order(monkeypatch, tmp_path, jo
                               _claim("axyb:slow-b", Check("sleeps", "exact", _slow(60))),
                               _claim("axyb:fast", Check("returns", "exact", _fast)),
                               _claim("axyb:nap", Check("naps", "exact", _slow(0.3))))
-    monkeypatch.setattr(cli, "default_registry", lambda: registry)
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: registry)
     results = tmp_path / "r.json"
     began = time.monotonic()
-    assert cli.main(["check", "--timeout", "2", "--jobs", jobs, "--no-progress", "--json", str(results)]) == 1
+    assert cli_main(["check", "--timeout", "2", "--jobs", jobs, "--no-progress", "--json", str(results)]) == 1
     elapsed = time.monotonic() - began
     records = json.loads(results.read_text())["claims"]
     assert [r["id"] for r in records] == ["axyb:slow-a", "axyb:slow-b", "axyb:fast", "axyb:nap"]
@@ -117,7 +117,7 @@ def test_parallel_run_gives_the_same_results_as_a_sequential_one(tmp_path):
     documents = []
     for jobs in ("1", "2"):
         out = tmp_path / f"r{jobs}.json"
-        assert cli.main(["check", *SELECTION, "--quick", "--no-progress", "--jobs", jobs, "--json", str(out)]) == 0
+        assert cli_main(["check", *SELECTION, "--quick", "--no-progress", "--jobs", jobs, "--json", str(out)]) == 0
         document = json.loads(out.read_text())
         for key in ("generated", "timing", "environment"):
             document.pop(key, None)
@@ -127,30 +127,30 @@ def test_parallel_run_gives_the_same_results_as_a_sequential_one(tmp_path):
 
 @pytest.mark.parametrize("value", ["0", "-1", "two"])
 def test_a_bad_jobs_value_is_a_usage_error(value, capsys):
-    assert cli.main(["check", "--jobs", value]) == 2
+    assert cli_main(["check", "--jobs", value]) == 2
     assert "--jobs" in capsys.readouterr().err
 
 
 def test_timeout_zero_runs_in_process(monkeypatch):
     registry = _fake_registry(_claim("axyb:fast", Check("returns", "exact", _fast)))
-    monkeypatch.setattr(cli, "default_registry", lambda: registry)
-    assert cli.main(["check", "--timeout", "0", "--no-progress"]) == 0
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: registry)
+    assert cli_main(["check", "--timeout", "0", "--no-progress"]) == 0
 
 
 def test_without_fork_the_checks_run_in_process_with_a_warning(monkeypatch, capsys):
-    from proofs import runner
+    from dqverify.proofs import runner
 
     monkeypatch.setattr(runner, "fork_available", lambda: False)
     monkeypatch.setattr(runner, "_WARNED", [])
     registry = _fake_registry(_claim("axyb:fast", Check("returns", "exact", _fast)))
-    monkeypatch.setattr(cli, "default_registry", lambda: registry)
-    assert cli.main(["check", "--timeout", "5", "--no-progress"]) == 0
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: registry)
+    assert cli_main(["check", "--timeout", "5", "--no-progress"]) == 0
     assert "warning: the 'fork' start method is unavailable" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("value", ["-1", "x", "nan", "inf"])
 def test_a_bad_timeout_is_a_usage_error(value, capsys):
-    assert cli.main(["check", "--timeout", value]) == 2
+    assert cli_main(["check", "--timeout", value]) == 2
     assert "Traceback" not in capsys.readouterr().err
 
 
@@ -161,9 +161,10 @@ def test_ctrl_c_kills_the_children_exits_130_and_writes_nothing(tmp_path):
     results.write_text("previous results\n")
     script = textwrap.dedent(f"""
         import os, sys, time
-        from proofs import cli
-        from proofs.model import Check, CheckResult, Claim, Verdict
-        from proofs.registry import Registry
+        from dqverify.cli import claims as cli_claims
+        from dqverify.cli.main import main as cli_main
+        from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
+        from dqverify.proofs.registry import Registry
 
         def slow(context):
             open({str(pidfile)!r}, "w").write(str(os.getpid()))
@@ -172,8 +173,8 @@ def test_ctrl_c_kills_the_children_exits_130_and_writes_nothing(tmp_path):
 
         claim = Claim(id="axyb:slow", title="t", statement="s", expected=Verdict.PROVED,
                       checks=(Check("sleeps", "exact", slow),))
-        cli.default_registry = lambda: Registry((claim,))
-        sys.exit(cli.main(["check", "--no-progress", "--json", {str(results)!r}]))
+        cli_claims.default_registry = lambda: Registry((claim,))
+        sys.exit(cli_main(["check", "--no-progress", "--json", {str(results)!r}]))
     """)
     process = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
@@ -209,7 +210,7 @@ def test_refuted_records_name_the_check_of_their_counterexample(quick_run):
 
 @pytest.mark.parametrize("claim", REFUTED)
 def test_replay_of_a_refuted_claim_reproduces(claim, quick_run, capsys):
-    assert cli.main(["check", "--claim", claim, "--replay", str(quick_run[0])]) == 0
+    assert cli_main(["check", "--claim", claim, "--replay", str(quick_run[0])]) == 0
     out = capsys.readouterr().out
     assert "REPRODUCED" in out and claim in out
 
@@ -220,11 +221,11 @@ def test_replay_from_a_claim_record_and_from_a_bare_counterexample(quick_run, tm
     record_file, bare_file = tmp_path / "record.json", tmp_path / "bare.json"
     for claim in ("dqsys:cor3.5", "axyb:thm3.5"):
         record_file.write_text(json.dumps(records[claim]))
-        assert cli.main(["check", "--claim", claim, "--replay", str(record_file)]) == 0
+        assert cli_main(["check", "--claim", claim, "--replay", str(record_file)]) == 0
         bare_file.write_text(json.dumps(records[claim]["counterexample"]))  # the check is found by its kind
-        assert cli.main(["check", "--claim", claim, "--replay", str(bare_file)]) == 0
+        assert cli_main(["check", "--claim", claim, "--replay", str(bare_file)]) == 0
     assert "REPRODUCED" in capsys.readouterr().out
-    assert cli.main(["check", "--claim", "axyb:thm2.3", "--replay", str(record_file)]) == 2
+    assert cli_main(["check", "--claim", "axyb:thm2.3", "--replay", str(record_file)]) == 2
     assert "holds the record of claim 'axyb:thm3.5'" in capsys.readouterr().err
 
 
@@ -245,34 +246,34 @@ def test_symbolic_replay_by_inputs_by_seed_and_generically(quick_run):
 
 
 def test_replay_of_a_claim_without_counterexample_exits_2(quick_run, capsys):
-    assert cli.main(["check", "--claim", "axyb:thm2.3", "--replay", str(quick_run[0])]) == 2
+    assert cli_main(["check", "--claim", "axyb:thm2.3", "--replay", str(quick_run[0])]) == 2
     err = capsys.readouterr().err
     assert "axyb:thm2.3 has no stored counterexample (verdict PROVED)" in err
     assert len(err.strip().splitlines()) == 1
 
 
 def test_replay_usage_errors(quick_run, capsys):
-    assert cli.main(["check", "--replay", str(quick_run[0])]) == 2
+    assert cli_main(["check", "--replay", str(quick_run[0])]) == 2
     assert "exactly one --claim" in capsys.readouterr().err
-    assert cli.main(["check", "--claim", "axyb:thm3.5", "--replay", str(quick_run[0]), "--json", "x.json"]) == 2
+    assert cli_main(["check", "--claim", "axyb:thm3.5", "--replay", str(quick_run[0]), "--json", "x.json"]) == 2
     assert "cannot be combined" in capsys.readouterr().err
-    assert cli.main(["check", "--claim", "axyb:nope", "--replay", str(quick_run[0])]) == 2
+    assert cli_main(["check", "--claim", "axyb:nope", "--replay", str(quick_run[0])]) == 2
     assert "unknown claim id" in capsys.readouterr().err
 
 
 def test_replay_that_no_longer_fails_exits_1(monkeypatch, tmp_path, capsys):
     passing = Check("always holds", "exact", sampled_check(lambda rng, tally: None, 3, 2, "exact", "fake", "nothing"))
-    monkeypatch.setattr(cli, "default_registry", lambda: _fake_registry(_claim("axyb:fixed", passing)))
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: _fake_registry(_claim("axyb:fixed", passing)))
     stored = tmp_path / "c.json"
     stored.write_text(json.dumps({"seed": [12345, 0], "part": "it failed once"}))
-    assert cli.main(["check", "--claim", "axyb:fixed", "--replay", str(stored)]) == 1
+    assert cli_main(["check", "--claim", "axyb:fixed", "--replay", str(stored)]) == 1
     assert "NOT REPRODUCED" in capsys.readouterr().out
 
 
 # --- 4. baseline ---------------------------------------------------------------------------------
 
 def _baseline_check(path, capsys):
-    code = cli.main(["check", *SELECTION, "--quick", "--no-progress", "--baseline", str(path)])
+    code = cli_main(["check", *SELECTION, "--quick", "--no-progress", "--baseline", str(path)])
     captured = capsys.readouterr()
     assert "Traceback" not in captured.err
     return code, captured
@@ -442,7 +443,7 @@ def _as_bytes(content) -> bytes:
 
 def _run_fuzzed(capsys, argv) -> int:
     capsys.readouterr()
-    code = cli.main(argv)
+    code = cli_main(argv)
     captured = capsys.readouterr()
     assert "Traceback" not in captured.out + captured.err
     assert code == 2, (argv, code, captured.err[-300:])
@@ -530,7 +531,7 @@ def test_fuzz_argument_parsing(argv, capsys):
     if runs or argv[0] == "report":
         argv = [*argv, "--paper", "nonsense"]        # make sure nothing runs: an invalid choice
     capsys.readouterr()
-    code = cli.main(argv)
+    code = cli_main(argv)
     captured = capsys.readouterr()
     assert "Traceback" not in captured.out + captured.err
     assert code in (0, 1, 2)
@@ -538,7 +539,7 @@ def test_fuzz_argument_parsing(argv, capsys):
 
 
 def test_jobs_with_timeout_zero_is_a_usage_error(capsys):
-    assert cli.main(["check", "--jobs", "2", "--timeout", "0", "--quick"]) == 2
+    assert cli_main(["check", "--jobs", "2", "--timeout", "0", "--quick"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--timeout 0" in err[0]
 
@@ -546,7 +547,7 @@ def test_jobs_with_timeout_zero_is_a_usage_error(capsys):
 @pytest.mark.parametrize("argv", [["check", "--paper", "nope"], ["check", "--seed", "abc"],
                                   ["solve", "axyb"], ["solve", "axyb", "--input", "x", "--tier", "quad"]])
 def test_argument_errors_are_one_line_with_a_help_pointer(argv):
-    out = subprocess.run([sys.executable, "-m", "proofs.cli", *argv], capture_output=True, text=True, cwd=ROOT,
+    out = subprocess.run([sys.executable, "-m", "dqverify", *argv], capture_output=True, text=True, cwd=ROOT,
                          timeout=60)
     lines = out.stderr.strip().splitlines()
     assert out.returncode == 2 and len(lines) == 1, out.stderr
@@ -562,7 +563,7 @@ def test_argument_errors_are_one_line_with_a_help_pointer(argv):
 def test_problem_json_mistakes_get_plain_messages(tmp_path, content, words):
     path = tmp_path / "p.json"
     path.write_text(content)
-    out = subprocess.run([sys.executable, "-m", "proofs.cli", "solve", "axyb", "--input", str(path)],
+    out = subprocess.run([sys.executable, "-m", "dqverify", "solve", "axyb", "--input", str(path)],
                          capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
     for word in words:

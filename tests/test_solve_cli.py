@@ -3,9 +3,9 @@
 Every solution is checked independently of the solver: the products AX and YB are recomputed
 here with hand-written Hamilton formulas over Fractions (and with DQMatrix), and the
 minimal-norm solution of a rank-deficient instance is compared with SymPy's ``Matrix.pinv``.
-The numeric solves run in-process (through :func:`proofs.solve_cli.run_solve` and a parser
-built with :func:`proofs.solve_cli.add_solve_parser`); exit codes, stderr and files are checked
-through ``python -m proofs.cli solve`` in a subprocess.
+The numeric solves run in-process (through :func:`dqverify.cli.solve.run_solve` and a parser
+built with :func:`dqverify.cli.solve.add_solve_parser`); exit codes, stderr and files are checked
+through ``python -m dqverify solve`` in a subprocess.
 """
 from __future__ import annotations
 
@@ -22,11 +22,11 @@ import numpy as np
 import pytest
 import sympy
 
-from numeric import EXACT, DQMatrix
-from numeric.axyb import brute_force_matrix
-from numeric.notation import parse_text
-from proofs import cli
-from proofs.solve_cli import SOLUTION_SCHEMA, add_solve_parser, run_solve
+from dqverify.numeric import EXACT, DQMatrix
+from dqverify.numeric.axyb import brute_force_matrix
+from dqverify.numeric.notation import parse_text
+from dqverify.cli.errors import UsageError
+from dqverify.cli.solve import SOLUTION_SCHEMA, add_parser as add_solve_parser, run as run_solve
 
 ROOT = Path(__file__).resolve().parents[1]
 EX42 = ROOT / "examples" / "axyb-ex4.2.txt"
@@ -59,17 +59,8 @@ def solve_inprocess(*argv: str) -> tuple[dict, str, str]:
     return document, out.getvalue()[end:], err.getvalue()
 
 
-def _solve_wired() -> bool:
-    parser = cli._build_parser()
-    subparsers = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    return any("solve" in a.choices for a in subparsers)
-
-
-wired = pytest.mark.skipif(not _solve_wired(), reason="proofs/cli.py does not wire `solve` in yet")
-
-
 def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "proofs.cli", "solve", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "dqverify", "solve", *map(str, args)], capture_output=True,
                           text=True, timeout=120, cwd=cwd or ROOT)
 
 
@@ -347,7 +338,6 @@ BAD = ["nonexistent", "malformed-json", "garbage-text", "missing-C", "non-confor
        "too-large-for-exact"]
 
 
-@wired
 @pytest.mark.parametrize("case", BAD)
 def test_bad_input_is_one_line_and_exit_2(tmp_path, case):
     argv, words = _bad_cases(tmp_path)[case]
@@ -364,7 +354,6 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, case):
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".") or p.suffix == ".tmp"]
 
 
-@wired
 def test_bad_input_leaves_an_existing_output_alone(tmp_path):
     existing = _write(tmp_path / "existing.json", "keep me\n")
     out = run_cli("axyb", "--input", _write(tmp_path / "noc.txt", "A = [1]\nB = [1]\n"), "--output", existing)
@@ -376,7 +365,7 @@ def test_bad_input_leaves_an_existing_output_alone(tmp_path):
 def test_bad_input_raises_usage_error_in_process(tmp_path, case):
     argv, words = _bad_cases(tmp_path)[case]
     args = _parser().parse_args(["solve", *argv])
-    with pytest.raises(cli.UsageError) as info:
+    with pytest.raises(UsageError) as info:
         run_solve(args)
     message = str(info.value)
     assert "\n" not in message
@@ -389,13 +378,12 @@ def test_usage_errors_for_options(tmp_path):
                        (["--output", str(tmp_path / "missing-dir" / "s.json")], "does not exist"),
                        (["--output", str(tmp_path)], "directory")):
         args = _parser().parse_args(["solve", "axyb", "--input", str(EX42), *argv])
-        with pytest.raises(cli.UsageError, match=word):
+        with pytest.raises(UsageError, match=word):
             run_solve(args)
 
 
 # --- the command line ----------------------------------------------------------------------------
 
-@wired
 def test_cli_writes_output_atomically(tmp_path):
     target = tmp_path / "solution.json"
     out = run_cli("axyb", "--input", EX42, "--output", target)
@@ -408,7 +396,6 @@ def test_cli_writes_output_atomically(tmp_path):
     assert document["input"] == str(EX42)
 
 
-@wired
 def test_cli_prints_json_and_text_to_stdout():
     out = run_cli("axyb-hermitian", "--input", EX44, "--tier", "float64", "--dps", "8", "--text")
     assert out.returncode == 0, out.stderr
@@ -418,7 +405,6 @@ def test_cli_prints_json_and_text_to_stdout():
     assert "inconsistent" in out.stderr and "float64" in out.stderr
 
 
-@wired
 def test_cli_help_teaches():
     out = run_cli("--help")
     assert out.returncode == 0
@@ -440,7 +426,7 @@ def test_size_limits_are_refused_up_front(tmp_path, tier, size, certify, method,
                                                      "matrices": {"A": zero, "B": zero, "C": zero}}))
     argv = (["solve", "axyb", "--input", str(path), "--tier", tier, "--method", method]
             + (["--certify"] if certify else []))
-    with pytest.raises(cli.UsageError) as info:
+    with pytest.raises(UsageError) as info:
         run_solve(_parser().parse_args(argv))
     for word in words:
         assert word in str(info.value)
@@ -488,7 +474,7 @@ def test_structured_method_solves_past_the_dense_limit(tmp_path):
 ])
 def test_method_usage_errors(tmp_path, argv, words):
     path = EX42 if argv[0] == "axyb" else ROOT / "examples" / "dqsys-ex4.1.txt"
-    with pytest.raises(cli.UsageError) as info:
+    with pytest.raises(UsageError) as info:
         run_solve(_parser().parse_args(["solve", argv[0], "--input", str(path), *argv[1:]]))
     for word in words:
         assert word in str(info.value)

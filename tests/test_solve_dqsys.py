@@ -28,11 +28,11 @@ from hypothesis import strategies as st
 from sympy import QQ
 from sympy.polys.matrices import DomainMatrix
 
-from numeric import EXACT, DQMatrix
-from numeric.dqsys_solve import MAX_UNKNOWNS, DQSysInputError, solve_dqsys
-from numeric.notation import parse_text
-from proofs import cli
-from proofs.solve_cli import SOLUTION_SCHEMA, add_solve_parser, run_solve
+from dqverify.numeric import EXACT, DQMatrix
+from dqverify.numeric.dqsys_solve import MAX_UNKNOWNS, DQSysInputError, solve_dqsys
+from dqverify.numeric.notation import parse_text
+from dqverify.cli.errors import UsageError
+from dqverify.cli.solve import SOLUTION_SCHEMA, add_parser as add_solve_parser, run as run_solve
 
 ROOT = Path(__file__).resolve().parents[1]
 EX41 = ROOT / "examples" / "dqsys-ex4.1.txt"
@@ -189,7 +189,7 @@ def test_real_system_builder_is_right():
 # --- Example 4.1 through the command line ----------------------------------------------------------
 
 def run_cli(*args, cwd=ROOT) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "proofs.cli", "solve", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "dqverify", "solve", *map(str, args)], capture_output=True,
                           text=True, timeout=120, cwd=cwd)
 
 
@@ -536,7 +536,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, case):
                                   "not-eta-hermitian", "too-large"])
 def test_bad_input_raises_usage_error_in_process(tmp_path, case):
     argv, words = _bad_cases(tmp_path)[case]
-    with pytest.raises(cli.UsageError) as info:
+    with pytest.raises(UsageError) as info:
         run_solve(_parser().parse_args(["solve", *map(str, argv)]))
     assert "\n" not in str(info.value)
     for word in words:
@@ -544,5 +544,5 @@ def test_bad_input_raises_usage_error_in_process(tmp_path, case):
 
 
 def test_axyb_refuses_eta():
-    with pytest.raises(cli.UsageError, match="--eta"):
+    with pytest.raises(UsageError, match="--eta"):
         run_solve(_parser().parse_args(["solve", "axyb", "--eta", "i", "--input", str(EX41)]))

@@ -2,7 +2,7 @@
 
 Identities are checked on generic symbolic matrices at fixed small sizes, and the product is
 cross-checked against independent hand-written integer arithmetic and against the
-multiplication table of :mod:`numeric.conventions`.
+multiplication table of :mod:`dqverify.conventions`.
 """
 from __future__ import annotations
 
@@ -14,12 +14,12 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from numeric.conventions import (
+from dqverify.conventions import (
     CONJUGATION_SIGNS_DQ,
     PSI_PRINTED_PATTERN,
     QUATERNION_TABLE,
 )
-from symbolic import (
+from dqverify.symbolic import (
     H1,
     H2,
     H_D,

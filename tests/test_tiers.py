@@ -7,7 +7,7 @@ import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from numeric import EXACT, FLOAT64, DQMatrix, mp_tier, tier_by_name, to_fraction
+from dqverify.numeric import EXACT, FLOAT64, DQMatrix, mp_tier, tier_by_name, to_fraction
 from tests.strategies import dq_matrices, small_ints
 from tests.tiers_support import TIER_IDS, TIERS, assert_matches_exact
 
@@ -161,8 +161,8 @@ def test_exact_min_norm_solve_matches_sympy_pinv(rows, cols, rank, thirds):
 def test_ball_min_norm_solve_encloses_the_exact_solution_to_50_digits():
     """Radius-0 balls: the exact flint solution rounded outward, so every ball contains it and is
     at most 10^-50 wide relative to it (prec 180 bits)."""
-    from numeric import ball_tier
-    from numeric.axyb import coefficient_matrix, rhs_vector
+    from dqverify.numeric import ball_tier
+    from dqverify.numeric.axyb import coefficient_matrix, rhs_vector
 
     rng = np.random.default_rng(50)
     A, B, C = (DQMatrix.random_integer(2, 2, rng) for _ in range(3))

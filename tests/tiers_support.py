@@ -5,7 +5,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from numeric import EXACT, FLOAT64, ball_tier, mp_tier, to_fraction
+from dqverify.numeric import EXACT, FLOAT64, ball_tier, mp_tier, to_fraction
 
 TIERS = [FLOAT64, mp_tier(40), EXACT, ball_tier(200)]
 TIER_IDS = [t.describe() for t in TIERS]

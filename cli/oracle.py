@@ -1,0 +1,439 @@
+"""``dqverify oracle export|verify|solve``: the reference-oracle corpus ``dqverify.vectors/1``.
+
+* ``export DIR [--families F ...] [--seed N]`` writes one JSON file per vector (with the same data
+  as ``.mat`` and ``.npz``) under ``DIR/vectors/``, the JSON Schema of a vector, a README and a
+  ``MANIFEST.json`` with the SHA-256 of every file.  Every file is written atomically; DIR must be
+  empty, absent or an earlier dqverify corpus (otherwise exit 2).
+* ``verify DIR CANDIDATE`` grades another implementation's answers (a directory of ``<id>.json``
+  or ``<id>.mat`` files, directly in CANDIDATE or in ``CANDIDATE/vectors/``) against each
+  vector's tolerance: exit 0 when every vector passes, 1 when any fails, 2 on unreadable input.
+* ``solve DIR OUT`` runs this project's float64 solvers on every vector and writes such a
+  candidate directory.
+
+Dispatched by :mod:`dqverify.cli.main` through :func:`add_parser` and :func:`run`.
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import io
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence, TextIO
+
+import numpy as np
+
+from dqverify.numeric.oracle import (
+    COMPONENTS,
+    DIGITS,
+    FAMILIES,
+    SCHEMA_ID,
+    VECTOR_SCHEMA,
+    _layout,
+    _unlayout,
+    build_family,
+    decode_value,
+    float64_answers,
+    frac_str,
+    grade_vector,
+    reference_array,
+    reference_fractions,
+)
+from dqverify.schemas import CANDIDATE_SCHEMA
+
+from .errors import UsageError
+from .files import write_bytes_atomic, write_text_atomic
+
+__all__ = ["add_parser", "run", "export_corpus", "load_corpus", "solve_corpus",
+           "verify_candidate", "SCHEMA_FILE", "CANDIDATE_SCHEMA"]
+
+SCHEMA_FILE = "dqverify.vectors-1.schema.json"
+EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
+
+
+# --- files -------------------------------------------------------------------------------------------
+def _write_text(path: Path, text: str) -> None:
+    write_text_atomic(path, text)
+
+
+def _dumps(document: Any) -> str:
+    return json.dumps(document, indent=1, sort_keys=False) + "\n"
+
+
+def _mat_bytes(vector: dict) -> bytes:
+    import scipy.io
+
+
+    variables: dict[str, Any] = {"id": vector["id"], "family": vector["family"], "operation": vector["operation"],
+                                 "schema": vector["schema"]}
+    for key in ("c", "cond", "cond_power", "unit_roundoff", "scale", "absolute"):
+        variables[f"tolerance_{key}"] = float(vector["tolerance"][key])
+    for group in ("inputs", "outputs"):
+        for name, value in vector[group].items():
+            variables[name] = np.asarray(reference_array(value), dtype=np.float64)
+            variables[f"{name}_bound"] = float(value["bound"])
+            if value["exact"] is not None:
+                variables[f"{name}_exact"] = _cells(reference_fractions(value), str_of=_frac)
+            variables[f"{name}_decimal"] = _cells(_canonical_decimals(value), str_of=str)
+    buffer = io.BytesIO()
+    scipy.io.savemat(buffer, variables, do_compression=True, oned_as="row")
+    return buffer.getvalue()
+
+
+def _frac(f) -> str:
+
+    return frac_str(f)
+
+
+def _canonical_decimals(value: dict) -> np.ndarray:
+
+    return _unlayout(value["type"], np.asarray(value["decimal"], dtype=object))
+
+
+def _cells(array: np.ndarray, str_of) -> np.ndarray:
+    out = np.empty(np.shape(array), dtype=object)
+    for index, v in np.ndenumerate(np.asarray(array, dtype=object)):
+        out[index] = str_of(v)
+    return out
+
+
+def _npz_bytes(vector: dict) -> bytes:
+
+    arrays: dict[str, np.ndarray] = {}
+    for group in ("inputs", "outputs"):
+        for name, value in vector[group].items():
+            arrays[name] = np.asarray(reference_array(value), dtype=np.float64)
+            arrays[f"{name}_bound"] = np.asarray(float(value["bound"]))
+            if value["exact"] is not None:
+                arrays[f"{name}_exact"] = np.asarray(_cells(reference_fractions(value), _frac).astype(str))
+            arrays[f"{name}_decimal"] = np.asarray(_cells(_canonical_decimals(value), str).astype(str))
+    arrays["tolerance_absolute"] = np.asarray(float(vector["tolerance"]["absolute"]))
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+# --- export -------------------------------------------------------------------------------------------
+def _existing_corpus(directory: Path) -> dict | None:
+    """None for an absent or empty directory, the old manifest for a dqverify corpus; else UsageError."""
+    if not directory.exists():
+        return None
+    if not directory.is_dir():
+        raise UsageError(f"{directory} exists and is not a directory")
+    entries = [p for p in directory.iterdir()]
+    if not entries:
+        return None
+    manifest = directory / "MANIFEST.json"
+    try:
+        document = json.loads(manifest.read_text(encoding="utf-8"))
+        schema = document.get("schema", "")
+    except (OSError, ValueError, AttributeError):
+        document, schema = None, ""
+    if not (isinstance(schema, str) and schema.startswith("dqverify.vectors/")):
+        raise UsageError(f"{directory} is not empty and holds no dqverify.vectors corpus (no dqverify MANIFEST.json); "
+                         "refusing to write into it")
+    return document
+
+
+def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: int = 0) -> dict:
+    """Write the corpus to ``directory``; return the manifest."""
+
+    directory = Path(directory)
+    families = list(families or FAMILIES)
+    unknown = [f for f in families if f not in FAMILIES]
+    if unknown:
+        raise UsageError(f"unknown famil{'y' if len(unknown) == 1 else 'ies'} {', '.join(unknown)}; "
+                         f"choose from {', '.join(FAMILIES)}")
+    old = _existing_corpus(directory)
+    try:
+        (directory / "vectors").mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {directory}: {error.strerror}") from None
+    vectors = [v for family in families for v in build_family(family, seed)]
+    written: list[str] = []
+    for vector in vectors:
+        base = f"vectors/{vector['id']}"
+        _write_text(directory / f"{base}.json", _dumps(vector))
+        write_bytes_atomic(directory / f"{base}.mat", _mat_bytes(vector))
+        write_bytes_atomic(directory / f"{base}.npz", _npz_bytes(vector))
+        written += [f"{base}.json", f"{base}.mat", f"{base}.npz"]
+    _write_text(directory / SCHEMA_FILE, json.dumps(VECTOR_SCHEMA, indent=1) + "\n")
+    _write_text(directory / "README.md", corpus_readme(vectors, seed))
+    written += [SCHEMA_FILE, "README.md"]
+    if old and isinstance(old.get("files"), list):                   # drop stale files of the older corpus
+        for entry in old["files"]:
+            name = entry.get("path") if isinstance(entry, dict) else None
+            if isinstance(name, str) and name not in written and ".." not in Path(name).parts:
+                try:
+                    (directory / name).unlink()
+                except OSError:
+                    pass
+    manifest = {"schema": SCHEMA_ID, "kind": "manifest", "generator": "dqverify oracle export", "seed": int(seed),
+                "families": families, "vectors": [v["id"] for v in vectors],
+                "files": [{"path": name, "sha256": _sha256(directory / name)} for name in written]}
+    _write_text(directory / "MANIFEST.json", _dumps(manifest))
+    return manifest
+
+
+def corpus_readme(vectors: list[dict], seed: int) -> str:
+
+    counts: dict[str, int] = {}
+    for v in vectors:
+        counts[v["family"]] = counts.get(v["family"], 0) + 1
+    table = "\n".join(f"| `{f}` | {n} |" for f, n in counts.items())
+    return f"""# dqverify reference vectors (`dqverify.vectors/1`)
+
+Generated by `dqverify oracle export` with seed {seed}. Every file is listed with its SHA-256 in
+`MANIFEST.json`. `{SCHEMA_FILE}` is the JSON Schema (draft 2020-12) of one vector file.
+
+| family | vectors |
+|---|---|
+{table}
+
+## One vector: `vectors/<id>.json` (same data in `<id>.mat` and `<id>.npz`)
+
+- `inputs` and `outputs` map names to values. A value has `type` (`dq`, `q`, `real` or `int`),
+  `shape`, `exact`, `decimal` and `bound`.
+- `dq` and `q` values are lists of rows; each entry is a list of the 8 (or 4) components in the
+  order {COMPONENTS} (a quaternion uses the first four).
+- `exact` holds exact rationals as strings `"p/q"` (or `"p"` for integers). Every input is exact.
+  An output has `exact: null` only when it is irrational (the residual norm, a square root).
+- `decimal` holds the value correctly rounded to {DIGITS} significant digits (half-even).
+- `bound` is a certified upper bound on `|decimal - true value|` over the entries: the decimal
+  rounding for exact values, and the ball radius plus the rounding for values enclosed with ball
+  arithmetic (python-flint arb, 200 bits). Decimal inputs of the hand-eye family are exact (bound 0).
+- `tolerance` is what a float64 implementation must reach:
+  `tolerance = c * cond**cond_power * unit_roundoff * scale + bound`, with `unit_roundoff = 2**-52`
+  and the error `max |candidate - reference|` over every entry and component of an output. `cond` is
+  `sigma_max / sigma_min_nonzero` of the real system matrix (exact rank, singular values in mpmath at
+  30 digits); `note` says which matrix. `absolute` is the first term, precomputed. Integer outputs
+  (ranks) must be equal.
+
+In `.mat` and `.npz`, a value `N` is a float64 array: shape (8, m, n) or (4, m, n) for dual
+quaternion and quaternion matrices (component first), the plain shape for real values. `N_exact` and
+`N_decimal` hold the strings (MATLAB cell arrays in `.mat`) in the same shape, and `N_bound` the bound.
+
+## Grading another implementation
+
+Write a directory with one `<id>.json` per vector, `{{"outputs": {{"X": [[[...8 numbers...], ...], ...]}}}}`
+(the JSON layout above; numbers or numeric strings), or one `<id>.mat` per vector with variables named
+like the outputs in the (8, m, n) layout, then run
+
+    dqverify oracle verify DIR CANDIDATE     # exit 0 all pass, 1 some fail, 2 unreadable input
+    dqverify oracle solve DIR OUT            # dqverify's own float64 answers, as a candidate
+
+## Reading a vector
+
+MATLAB:
+
+    v = load('vectors/axyb-rankdef-01.mat');
+    X_st1 = squeeze(v.X(1,:,:));          % the st.1 component of X (m x n)
+    X_exact = v.X_exact;                  % cell array of 'p/q' strings, same shape
+
+Python:
+
+    import json
+    from fractions import Fraction
+    v = json.load(open("vectors/axyb-rankdef-01.json"))
+    X = [[[Fraction(c) for c in entry] for entry in row] for row in v["outputs"]["X"]["exact"]]
+"""
+
+
+# --- loading ------------------------------------------------------------------------------------------
+def load_corpus(directory: Path, check_hashes: bool = True) -> tuple[dict, list[dict]]:
+    """The manifest and the vectors of a corpus; UsageError when unreadable or tampered with."""
+
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise UsageError(f"corpus directory {directory} does not exist")
+    try:
+        manifest = json.loads((directory / "MANIFEST.json").read_text(encoding="utf-8"))
+    except OSError:
+        raise UsageError(f"{directory} has no readable MANIFEST.json; is it a dqverify corpus?") from None
+    except ValueError as error:
+        raise UsageError(f"{directory / 'MANIFEST.json'} is not valid JSON: {error}") from None
+    if not isinstance(manifest, dict) or manifest.get("schema") != SCHEMA_ID:
+        raise UsageError(f"{directory / 'MANIFEST.json'} is not a {SCHEMA_ID} manifest")
+    files = manifest.get("files")
+    ids = manifest.get("vectors")
+    if not isinstance(files, list) or not isinstance(ids, list):
+        raise UsageError(f"{directory / 'MANIFEST.json'} lacks 'files' or 'vectors'")
+    if check_hashes:
+        for entry in files:
+            try:
+                name, digest = entry["path"], entry["sha256"]
+                actual = _sha256(directory / name)
+            except (TypeError, KeyError):
+                raise UsageError(f"{directory / 'MANIFEST.json'}: malformed file entry {entry!r}") from None
+            except OSError:
+                raise UsageError(f"corpus file {name} listed in MANIFEST.json is missing") from None
+            if actual != digest:
+                raise UsageError(f"corpus file {name} does not match its SHA-256 in MANIFEST.json")
+    vectors = []
+    for vid in ids:
+        path = directory / "vectors" / f"{vid}.json"
+        try:
+            vector = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as error:
+            raise UsageError(f"cannot read vector {path}: {error}") from None
+        if not isinstance(vector, dict) or vector.get("schema") != SCHEMA_ID or vector.get("id") != vid:
+            raise UsageError(f"{path} is not a {SCHEMA_ID} vector with id {vid}")
+        vectors.append(vector)
+    return manifest, vectors
+
+
+def _candidate_answers(candidate: Path, vector: dict) -> dict[str, np.ndarray] | None:
+    """Canonical arrays of one vector's candidate outputs; None when the candidate has no file for it."""
+
+    vid = vector["id"]
+    for folder in (candidate / "vectors", candidate):
+        json_path, mat_path = folder / f"{vid}.json", folder / f"{vid}.mat"
+        if json_path.is_file():
+            try:
+                document = json.loads(json_path.read_text(encoding="utf-8"))
+            except (OSError, ValueError) as error:
+                raise UsageError(f"cannot read candidate {json_path}: {error}") from None
+            outputs = document.get("outputs") if isinstance(document, dict) else None
+            if not isinstance(outputs, dict):
+                raise UsageError(f"candidate {json_path} has no 'outputs' object")
+            layout, source = "json", outputs
+            path = json_path
+        elif mat_path.is_file():
+            import scipy.io
+
+            try:
+                source = scipy.io.loadmat(mat_path)
+            except Exception as error:  # scipy raises several types for a bad file
+                raise UsageError(f"cannot read candidate {mat_path}: {type(error).__name__}: {error}") from None
+            layout, path = "mat", mat_path
+        else:
+            continue
+        answers = {}
+        for name, spec in vector["outputs"].items():
+            if name not in source:
+                continue
+            try:
+                answers[name] = decode_value(spec, source[name], layout)
+            except ValueError as error:
+                raise UsageError(f"candidate {path}: output {name}: {error}") from None
+        return answers
+    return None
+
+
+# --- verify -------------------------------------------------------------------------------------------
+def verify_candidate(directory: Path, candidate: Path, out: TextIO | None = None) -> int:
+    """Grade ``candidate`` against the corpus in ``directory``; print one line per vector and a verdict."""
+
+    out = sys.stdout if out is None else out
+
+    _, vectors = load_corpus(directory)
+    candidate = Path(candidate)
+    if not candidate.is_dir():
+        raise UsageError(f"candidate directory {candidate} does not exist")
+    loaded = [(vector, _candidate_answers(candidate, vector)) for vector in vectors]   # all input errors first
+    failed = []
+    for vector, answers in loaded:
+        if answers is None:
+            failed.append(vector["id"])
+            print(f"[FAIL] {vector['id']}: no candidate file ({vector['id']}.json or .mat)", file=out)
+            continue
+        grade = grade_vector(vector, answers)
+        parts = []
+        for name, r in grade["outputs"].items():
+            if r.get("missing"):
+                parts.append(f"{name} missing")
+            else:
+                parts.append(f"{name} err {r['error']:.3g} {'<=' if r['passed'] else '>'} tol {r['tolerance']:.3g}")
+        if not grade["passed"]:
+            failed.append(vector["id"])
+        print(f"[{'pass' if grade['passed'] else 'FAIL'}] {vector['id']}: {'; '.join(parts)}", file=out)
+    total = len(vectors)
+    if failed:
+        print(f"verdict: FAIL ({len(failed)} of {total} vectors failed: {', '.join(failed)})", file=out)
+        return EXIT_FAIL
+    print(f"verdict: PASS (all {total} vectors)", file=out)
+    return EXIT_OK
+
+
+# --- solve (our float64 candidate) -------------------------------------------------------------------
+def solve_corpus(directory: Path, out_dir: Path) -> list[str]:
+    """Run dqverify's float64 solvers on every vector; write ``OUT/vectors/<id>.json`` candidates."""
+
+    _, vectors = load_corpus(directory)
+    out_dir = Path(out_dir)
+    try:
+        (out_dir / "vectors").mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {out_dir}: {error.strerror}") from None
+    written = []
+    for vector in vectors:
+        answers = float64_answers(vector)
+        outputs = {}
+        for name, array in answers.items():
+            kind = vector["outputs"][name]["type"]
+            value = _layout(kind, np.asarray(array, dtype=float))
+            outputs[name] = int(value) if kind == "int" else value.tolist()
+        document = {"schema": CANDIDATE_SCHEMA, "id": vector["id"], "implementation": "dqverify float64 tier",
+                    "outputs": outputs}
+        path = out_dir / "vectors" / f"{vector['id']}.json"
+        _write_text(path, json.dumps(document) + "\n")
+        written.append(str(path))
+    return written
+
+
+# --- command line -------------------------------------------------------------------------------------
+_EPILOG = """\
+exit codes:
+  export: 0 written; 2 bad arguments, or DIR holds something other than a dqverify corpus
+  verify: 0 every vector passes; 1 some vector fails (or has no candidate file);
+          2 the corpus or a candidate file is unreadable or malformed
+  solve:  0 written; 2 unreadable corpus
+"""
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``oracle`` subcommand (export, verify, solve) to ``subparsers``."""
+
+    oracle = subparsers.add_parser("oracle", help="export the reference test vectors, or grade an implementation",
+                                   description="Reference oracle for dual quaternion matrix equations "
+                                               "(corpus dqverify.vectors/1).",
+                                   formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
+    sub = oracle.add_subparsers(dest="oracle_command", metavar="ACTION")
+    export = sub.add_parser("export", help="write the corpus to DIR",
+                            formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
+    export.add_argument("directory", metavar="DIR", type=Path)
+    export.add_argument("--families", nargs="+", metavar="F", default=None,
+                        help=f"families to export (default all): {', '.join(FAMILIES)}; commas also separate")
+    export.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the random instances (default 0)")
+    verify = sub.add_parser("verify", help="grade CANDIDATE's answers against the corpus in DIR",
+                            formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
+    verify.add_argument("directory", metavar="DIR", type=Path)
+    verify.add_argument("candidate", metavar="CANDIDATE", type=Path)
+    solve = sub.add_parser("solve", help="write dqverify's own float64 answers for DIR to OUT (a candidate)")
+    solve.add_argument("directory", metavar="DIR", type=Path)
+    solve.add_argument("out", metavar="OUT", type=Path)
+    return oracle
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``dqverify oracle`` with parsed ``args``."""
+    action = getattr(args, "oracle_command", None)
+    if action == "export":
+        families = None
+        if args.families:
+            families = [f for item in args.families for f in item.split(",") if f]
+        manifest = export_corpus(args.directory, families, args.seed)
+        print(f"wrote {len(manifest['vectors'])} vectors ({len(manifest['files'])} files) to {args.directory}")
+        return EXIT_OK
+    if action == "verify":
+        return verify_candidate(args.directory, args.candidate)
+    if action == "solve":
+        written = solve_corpus(args.directory, args.out)
+        print(f"wrote {len(written)} candidate files to {args.out}")
+        return EXIT_OK
+    raise UsageError("oracle needs an action: export, verify or solve")
