@@ -27,8 +27,8 @@ system-deps:
 ## (the reports are written even when a verdict differs; make still exits 1 then)
 report: $(STAMP) system-deps
 	mkdir -p $(OUT)
-	$(BIN)/dqverify check --json $(OUT)/results.json --junit $(OUT)/junit.xml; status=$$?; \
-	$(BIN)/dqverify report --results $(OUT)/results.json --out $(OUT) || exit $$?; exit $$status
+	$(BIN)/dqverify check --output $(OUT)/results.json --junit $(OUT)/junit.xml; status=$$?; \
+	$(BIN)/dqverify report --results $(OUT)/results.json --output $(OUT) || exit $$?; exit $$status
 
 ## make test: the test suite (unit tests, doctests, registry lint, CLI, reports in Chromium and pdflatex)
 test: $(STAMP) system-deps

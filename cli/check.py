@@ -98,7 +98,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
                        help="only this claim (repeatable), e.g. axyb:thm2.2")
     check.add_argument("--quick", action="store_true",
                        help="smaller sizes and fewer samples (the scope in the results says which)")
-    check.add_argument("--json", metavar="FILE", type=Path, help="write the results (schema dqverify.results/1)")
+    check.add_argument("--output", "--json", dest="json", metavar="FILE", type=Path,
+                       help="write the results JSON here (schema dqverify.results/1); --json is the older spelling")
     check.add_argument("--junit", metavar="FILE", type=Path, help="write JUnit XML, one test case per claim")
     check.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0); recorded")
     check.add_argument("--no-progress", action="store_true", help="no progress bar and no per-claim lines on stderr")

@@ -49,7 +49,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "file), DIR/report.tex (+ DIR/figures/*.png) and DIR/report.pdf (pdflatex).")
     report.add_argument("--results", metavar="FILE", type=Path,
                         help="results JSON written by `dqverify check --json`; without it the checks run first")
-    report.add_argument("--out", metavar="DIR", type=Path, default=DEFAULT_OUT,
+    report.add_argument("--output", "--out", dest="out", metavar="DIR", type=Path, default=DEFAULT_OUT,
                         help=f"output directory (default {DEFAULT_OUT}; created if missing)")
     report.add_argument("--format", metavar="LIST", type=_formats, default=_FORMATS, dest="formats",
                         help="comma-separated subset of html,tex,pdf (default all three)")

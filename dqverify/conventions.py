@@ -17,6 +17,10 @@ by the symbolic layer, the numeric layer and the claim registry alike.
 (1, 3)
 >>> quaternion_product_sign(2, 1)   # j i = -k
 (-1, 3)
+>>> LEFT_MULTIPLICATION == PSI_PRINTED_PATTERN     # psi's block pattern is left multiplication
+True
+>>> RIGHT_MULTIPLICATION[1]                        # (q p)_i = p_i q_1 + p_1 q_i + p_k q_j - p_j q_k
+((1, 1), (1, 0), (1, 3), (-1, 2))
 """
 from __future__ import annotations
 
@@ -28,6 +32,12 @@ __all__ = [
     "CONJUGATION_SIGNS_Q",
     "CONJUGATION_SIGNS_DQ",
     "PSI_PRINTED_PATTERN",
+    "N1_PRINTED_SIGNS",
+    "N2_OCR_SIGNS",
+    "N2_PRINTED_SIGNS",
+    "N3_PRINTED_SIGNS",
+    "LEFT_MULTIPLICATION",
+    "RIGHT_MULTIPLICATION",
     "quaternion_product_sign",
 ]
 
@@ -62,6 +72,43 @@ PSI_PRINTED_PATTERN: tuple[tuple[tuple[int, int], ...], ...] = (
     ((1, 2), (1, 3), (1, 0), (-1, 1)),     # (X3,  X4,  X1, -X2)
     ((1, 3), (-1, 2), (1, 1), (1, 0)),     # (X4, -X3,  X2,  X1)
 )
+
+
+#: The sign patterns the papers print (block signs of 8 blocks, in component order).
+#: Paper axyb, Theorem 3.5, N1 as printed: diag[I, -I, ..., -I].  (The conjugation signs
+#: CONJUGATION_SIGNS_DQ are the corrected form: the fifth block is +I.)
+N1_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1, -1)
+#: N2 of Theorem 3.5 as the OCR shows it: seven blocks only (not conformable).
+N2_OCR_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1)
+#: The only conformable reading of N2: eight blocks with the same pattern.
+N2_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1, -1)
+#: N3 as printed in paper axyb, Theorem 3.6 (equal to the conjugation signs).
+N3_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, 1, -1, -1, -1)
+
+
+def _multiplication_pattern(side: str) -> tuple[tuple[tuple[int, int], ...], ...]:
+    """``[r][s] = (sign, a)``: component r of ``p q`` (side "left") or ``q p`` (side "right") is
+    the sum over s of ``sign * p_a * q_s``.  Derived from :data:`QUATERNION_TABLE`."""
+    rows = []
+    for r in range(4):
+        row = []
+        for s in range(4):
+            for a in range(4):
+                sign, c = QUATERNION_TABLE[a][s] if side == "left" else QUATERNION_TABLE[s][a]
+                if c == r:
+                    row.append((sign, a))
+        rows.append(tuple(row))
+    return tuple(rows)
+
+
+#: The 4 x 4 matrix L(p) of ``q -> p q``: entry ``[r][s] = (sign, a)`` is ``sign * p_a``.
+#: It equals the pattern axyb prints for psi (the claim ``axyb:def2.1`` checks that independently):
+#:
+#: >>> LEFT_MULTIPLICATION == PSI_PRINTED_PATTERN
+#: True
+LEFT_MULTIPLICATION = _multiplication_pattern("left")
+#: The 4 x 4 matrix R(p) of ``q -> q p``, in the same form.
+RIGHT_MULTIPLICATION = _multiplication_pattern("right")
 
 
 def quaternion_product_sign(a: int, b: int) -> tuple[int, int]:

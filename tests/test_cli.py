@@ -121,3 +121,19 @@ def test_the_whole_axyb_paper_quick_is_as_expected(tmp_path):
         if record["form"] == "corrected":
             printed = record["id"].split("/")[0]
             assert printed in {c["id"] for c in records}, "a corrected claim stands beside its printed claim"
+
+
+@pytest.mark.parametrize("argv, dest, value", [
+    (["check", "--output", "r.json"], "json", "r.json"),
+    (["check", "--json", "r.json"], "json", "r.json"),
+    (["report", "--output", "out"], "out", "out"),
+    (["report", "--out", "out"], "out", "out"),
+    (["solve", "axyb", "--input", "p.txt", "--output", "s.json"], "output", "s.json"),
+    (["handeye", "--robot", "r", "--camera", "c", "--output", "h.json"], "output", "h.json"),
+])
+def test_one_flag_name_for_one_idea(argv, dest, value):
+    """--output names the output of every command; the older spellings stay as aliases."""
+    from dqverify.cli.main import build_parser
+
+    args = build_parser().parse_args(argv)
+    assert str(getattr(args, dest)) == value
