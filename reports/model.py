@@ -403,6 +403,7 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
         stamp.append(("check time", f"{total_seconds:.1f} s"))
 
     unexpected = [c["id"] for c in claims if not views[c["id"]]["as_expected"]]
+    mutation = _mutation_view(document.get("mutation"), views)
     return {
         "schema": document["schema"],
         "verdicts": VERDICTS,
@@ -421,5 +422,37 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
         "git_revision": environment.get("git_revision", "unknown"),
         "unexpected": unexpected,
         "claims": views,
+        "mutation": mutation,
         **(extra or {}),
     }
+
+
+def _mutation_view(mutation: Any, views: dict) -> dict | None:
+    """The mutation score (``check --mutants``): per paper, per claim, and every survivor.
+
+    Each claim view also gets ``mutants`` ("k/n killed") when the run declared mutants for it.
+    """
+    if not isinstance(mutation, dict) or not isinstance(mutation.get("per_paper"), dict):
+        return None
+
+    def percent(row: dict) -> str:
+        score = row.get("score")
+        return "-" if not isinstance(score, (int, float)) else f"{100 * score:.1f}%"
+
+    papers = [{"paper": str(paper), "declared": row.get("declared", 0), "killed": row.get("killed", 0),
+               "score": percent(row)} for paper, row in mutation["per_paper"].items() if isinstance(row, dict)]
+    per_claim = []
+    for claim_id, row in (mutation.get("per_claim") or {}).items():
+        if not isinstance(row, dict):
+            continue
+        entry = {"claim": str(claim_id), "declared": row.get("declared", 0), "killed": row.get("killed", 0),
+                 "score": percent(row), "survivors": [str(s) for s in row.get("survivors") or []],
+                 "linked": claim_id in views}
+        per_claim.append(entry)
+        if claim_id in views:
+            views[claim_id]["mutants"] = f"{entry['killed']}/{entry['declared']} killed"
+    survivors = [{"id": str(s.get("id", "")), "verdict": str(s.get("verdict", "")), "reason": str(s.get("reason", "")),
+                  "description": str(s.get("description", ""))}
+                 for s in mutation.get("survivors") or [] if isinstance(s, dict)]
+    return {"declared": mutation.get("declared", 0), "killed": mutation.get("killed", 0), "score": percent(mutation),
+            "papers": papers, "claims": per_claim, "survivors": survivors}

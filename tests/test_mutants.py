@@ -74,3 +74,17 @@ def test_every_registered_mutant_is_well_formed():
         assert len(names) == len(set(names)), f"{claim.id}: duplicate mutant names"
         for mutant_claim in claim.mutant_claims():
             assert mutant_claim.expected is Verdict.REFUTED and mutant_claim.mutant_of == claim.id
+
+
+def test_the_report_shows_the_mutation_score(tmp_path, monkeypatch):
+    from dqverify.reports import render_html, render_tex
+
+    monkeypatch.setattr(cli_claims, "default_registry", lambda: Registry((_claim(),)))
+    results = tmp_path / "r.json"
+    cli_main(["check", "--mutants", "--no-progress", "--timeout", "0", "--output", str(results)])
+    document = json.loads(results.read_text())
+    html = render_html(document, figs=[])
+    assert "Mutation score" in html and "1 of 2 mutants killed (50.0%)" in html and "axyb:toy~flip-b" in html
+    assert "1/2 killed" in html
+    tex = render_tex(document, figs=[])
+    assert "Mutation score" in tex and "50.0" in tex
