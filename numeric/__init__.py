@@ -10,6 +10,7 @@ from .tiers import (
     Float64Tier,
     MpTier,
     Tier,
+    TierMismatchError,
     ball_tier,
     mp_tier,
     tier_by_name,
@@ -19,6 +20,6 @@ from .tiers import (
 __all__ = [
     "DQMatrix", "QMatrix", "quaternion_unit",
     "quaternion_rank", "quaternion_pinv", "penrose_residuals", "left_projector", "right_projector",
-    "Tier", "Float64Tier", "MpTier", "ExactTier", "BallTier", "FLOAT64", "EXACT", "TIER_NAMES",
+    "Tier", "Float64Tier", "MpTier", "ExactTier", "BallTier", "FLOAT64", "EXACT", "TIER_NAMES", "TierMismatchError",
     "mp_tier", "ball_tier", "tier_by_name", "to_fraction",
 ]

@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from dqverify.conventions import CONJUGATION_SIGNS_DQ
+from dqverify.conventions import CONJUGATION_SIGNS_DQ, N1_PRINTED_SIGNS, N2_PRINTED_SIGNS
 from .matrices import DQMatrix
-from .tiers import EXACT, Tier
+from .tiers import EXACT, Tier, common_tier
 
 __all__ = [
     "PRINTED_N1_SIGNS",
@@ -54,10 +54,9 @@ __all__ = [
     "perturbation_norm_bound",
 ]
 
-#: Paper axyb, Theorem 3.5 as printed: N1 = diag[I, -I x 7].
-PRINTED_N1_SIGNS = (1, -1, -1, -1, -1, -1, -1, -1)
-#: N2 as printed (OCR shows 7 blocks; the only conformable reading has 8 with the same pattern).
-PRINTED_N2_SIGNS = (1, -1, -1, -1, -1, -1, -1, -1)
+#: Paper axyb, Theorem 3.5 as printed: N1 = diag[I, -I x 7]; N2 in its only conformable reading.
+PRINTED_N1_SIGNS = N1_PRINTED_SIGNS
+PRINTED_N2_SIGNS = N2_PRINTED_SIGNS
 #: The conjugation signs (equal to N3 of Theorem 3.6).
 CORRECTED_SIGNS = CONJUGATION_SIGNS_DQ
 FORMS = ("printed", "corrected")
@@ -199,7 +198,7 @@ def unknowns_from_vector(z: np.ndarray, n: int, p: int, m: int, tier: Tier) -> t
 def residual_fr(A: DQMatrix, B: DQMatrix, C: DQMatrix, X: DQMatrix, Y: DQMatrix) -> Any:
     """``||AX - YB - C||_{F^R}`` (its square in the exact tier, which has no square roots)."""
     R = A @ X - Y @ B - C
-    return R.norm_squared() if R.tier.name == "exact" else R.norm_FR()
+    return R.norm_squared() if R.tier.is_exact else R.norm_FR()
 
 
 def exact_certificate(matrix: np.ndarray, rhs: np.ndarray) -> dict:
@@ -241,17 +240,15 @@ def _numerical_consistency(tier: Tier, M: np.ndarray, c: np.ndarray, z: np.ndarr
     with tier.context():
         r = M @ z - c
     scale = max(tier.max_abs(c), 1.0)
-    eps = {"float64": 2.0 ** -52}.get(tier.name)
-    if eps is None:
-        eps = float(tier.ctx.eps) if tier.name == "mp" else 0.0
+    eps = float(tier.eps)
     return tier.max_abs(r) <= 1e3 * max(M.shape) * eps * scale * max(tier.max_abs(M), 1.0)
 
 
 def _consistency(tier: Tier, M, c, z, certify: bool) -> tuple[bool, str, dict | None]:
-    if tier.name in ("exact", "ball") or certify:
+    if tier.certified or certify:        # exact and ball tiers decide consistency exactly, never by a tolerance
         cert = exact_certificate(M, c)
-        basis = "exact ranks over Q" if tier.name == "exact" else \
-            f"exact ranks over Q of the {tier.name} values (ball midpoints / binary floats, not the decimal input)"
+        basis = "exact ranks over Q" if tier.is_exact else \
+            f"exact ranks over Q of the {tier.describe()} values (ball midpoints / binary floats, not the decimal input)"
         return cert["consistent"], basis, cert
     return _numerical_consistency(tier, M, c, z), f"numerical test (5) in {tier.describe()}", None
 
@@ -263,8 +260,7 @@ def _check_sizes(A: DQMatrix, B: DQMatrix, C: DQMatrix) -> None:
     if n != n2 or (mc, pc) != (m, p):
         raise ValueError(f"sizes do not conform: A is {m}x{n}, B is {n2}x{p}, C is {mc}x{pc}; "
                          f"AX - YB = C needs A m x n, B n x p, C m x p")
-    if not (A.tier.name == B.tier.name == C.tier.name):
-        raise ValueError("A, B and C must be in the same tier")
+    common_tier(A.tier, B.tier, C.tier, what="A, B and C must be in the same tier")
 
 
 def solve_axyb(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str = "corrected", certify: bool = False) -> AXYBSolution:

@@ -41,16 +41,16 @@ from typing import Callable
 import numpy as np
 
 from .axyb import AXYBSolution, _check_sizes, exact_certificate, coefficient_matrix, rhs_vector, residual_fr
-from .krylov import lsqr, tier_eps
-from dqverify.conventions import QUATERNION_TABLE
+from .krylov import lsqr
+from dqverify.conventions import CONJUGATION_SIGNS_Q, QUATERNION_TABLE
 from .matrices import DQMatrix, QMatrix
 from .matrices import _quaternion_matmul as _qmul
 from .qsvd import quaternion_svd
-from .tiers import Tier
+from .tiers import FLOAT64, Tier
 
 __all__ = ["solve_axyb_structured", "StructuredProblem", "dual_adjoint_apply"]
 
-_CONJ = np.array([1, -1, -1, -1]).reshape(4, 1, 1)
+_CONJ = np.array(CONJUGATION_SIGNS_Q).reshape(4, 1, 1)
 
 
 def _qH(tier: Tier, q: np.ndarray) -> np.ndarray:
@@ -62,14 +62,14 @@ def _qH(tier: Tier, q: np.ndarray) -> np.ndarray:
 class _Multiplier:
     """``X -> Q X`` and ``Y -> Y Q`` for a fixed quaternion matrix Q.
 
-    float64 builds, once, the real matrices of left and right multiplication from
-    QUATERNION_TABLE (``e_a e_b = sign e_c``) so each product is a single BLAS call on the
+    A native tier (float64) builds, once, the real matrices of left and right multiplication
+    from QUATERNION_TABLE (``e_a e_b = sign e_c``) so each product is a single BLAS call on the
     stacked components; other tiers use the table-driven product of :mod:`numeric.matrices`.
     """
 
     def __init__(self, tier: Tier, q: np.ndarray):
         self.tier, self.q = tier, q
-        self.fast = tier.name == "float64"
+        self.fast = tier.native
         if self.fast:
             _, m, n = q.shape
             self.left_block = np.zeros((4 * m, 4 * n))       # (QX)_c = sum sign Q_a X_b
@@ -119,7 +119,7 @@ def _orthonormalize(tier: Tier, U: np.ndarray, steps: int = 8) -> np.ndarray:
     n = U.shape[2]
     eye = tier.zeros((4, n, n))
     eye[0] = tier.identity(n)
-    limit = 64 * n * tier_eps(tier)
+    limit = 64 * n * float(tier.eps)
     with tier.context():
         for _ in range(steps):
             defect = _qmul(tier, _qH(tier, U), U) - eye
@@ -132,7 +132,7 @@ def _orthonormalize(tier: Tier, U: np.ndarray, steps: int = 8) -> np.ndarray:
 def _unitary_factors(tier: Tier, Q: QMatrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     U, s, V = quaternion_svd(Q)
     U_t, V_t = np.array(U.data), np.array(V.data)
-    if tier.name != "float64":
+    if not tier.native:                   # the float64 factors, made unitary in the tier's precision
         U_t, V_t = _orthonormalize(tier, tier.asarray(U_t)), _orthonormalize(tier, tier.asarray(V_t))
     return U_t, np.asarray(s, dtype=np.float64), V_t
 
@@ -168,7 +168,7 @@ class StructuredProblem:
         beta[:min(n, p)] = b
         off = max(_off_diagonal(tier, At[:4], a), _off_diagonal(tier, Bt[:4], b))
         scale = max(float(a[0]) if a.size else 0.0, float(b[0]) if b.size else 0.0, 1.0)
-        diagonal = off <= 64 * max(m, n, p) * tier_eps(tier) * scale
+        diagonal = off <= 64 * max(m, n, p) * float(tier.eps) * scale
         return cls(tier, At, Bt, Ct, UA, VA, UB, VB, alpha, beta, diagonal, off)
 
     @property
@@ -177,7 +177,7 @@ class StructuredProblem:
 
     # --- pieces of the operator -----------------------------------------------------------
     def _as_tier(self, values: np.ndarray) -> np.ndarray:
-        return values if self.tier.name == "float64" else self.tier.asarray(values)
+        return values if self.tier.native else self.tier.asarray(values)
 
     def lam(self) -> np.ndarray:
         """``a_i^2 + b_j^2`` (m x p, float64: used by the preconditioner only)."""
@@ -387,7 +387,7 @@ def _herm(tier: Tier, X: np.ndarray) -> np.ndarray:
 
 
 def _default_tol(tier: Tier) -> float:
-    return 64 * tier_eps(tier)
+    return 64 * float(tier.eps)
 
 
 def solve_axyb_structured(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: bool = False,
@@ -402,8 +402,8 @@ def solve_axyb_structured(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: b
     """
     _check_sizes(A, B, C)
     tier = A.tier
-    if tier.name not in ("float64", "mp"):
-        raise ValueError(f"the structured solver is iterative: use the float64 or mp tier, not {tier.name} "
+    if not tier.floating:
+        raise ValueError(f"the structured solver is iterative: use the float64 or mp tier, not {tier.describe()} "
                          "(the exact and ball tiers solve with flint: numeric.axyb.solve_axyb)")
     (m, n), (_, p) = A.shape, B.shape
     if hermitian and not (m == n == p):
@@ -434,7 +434,7 @@ def _residual_consistent(A, B, C, X, Y) -> bool:
     R = (A @ X - Y @ B - C).data
     scale = max(tier.max_abs(C.data), 1.0) * max(tier.max_abs(A.data), tier.max_abs(B.data), 1.0)
     dims = 8 * max(A.shape + B.shape)
-    return tier.max_abs(R) <= 1e3 * dims * tier_eps(tier) * scale * max(1.0, tier.max_abs(X.data), tier.max_abs(Y.data))
+    return tier.max_abs(R) <= 1e3 * dims * float(tier.eps) * scale * max(1.0, tier.max_abs(X.data), tier.max_abs(Y.data))
 
 
 def _solve_general(A, B, C, tol, maxiter):
@@ -443,7 +443,7 @@ def _solve_general(A, B, C, tol, maxiter):
     lam = P.lam()
     top = float(max(P.alpha.max(initial=0.0), P.beta.max(initial=0.0)))
     m, n, p = P.shapes
-    cut = 8 * max(m, n, p) * 2.0 ** -52 * max(top, 1e-300)
+    cut = 8 * max(m, n, p) * FLOAT64.eps * max(top, 1e-300)      # alpha, beta come from the float64 SVD
     onto = bool(lam.size and np.sqrt(lam.min()) > cut) and top > 0
     c = np.concatenate([P.C[:4].ravel(), P.C[4:].ravel()])
     if onto:

@@ -30,8 +30,8 @@ mp tier:
    (``U^^* U^ = I + (K + K^*) eps = I``).
 
 Tolerance policy: two eigenvalues of ``chi`` count as equal when they differ by at most
-``tol``; by default ``tol = n * sqrt(eps) * max(1, rho)`` with ``eps`` the tier's unit roundoff
-(``2**-52``; ``mp``: ``ctx.eps``) and ``rho`` the largest ``|eigenvalue|`` (of ``A`` for the
+``tol``; by default ``tol = n * sqrt(eps) * max(1, rho)`` with ``eps`` the tier's machine epsilon
+(:attr:`numeric.tiers.Tier.eps`: ``2**-52``; ``mp``: ``ctx.eps``) and ``rho`` the largest ``|eigenvalue|`` (of ``A`` for the
 standard part, of the compression for the dual parts).  Exactly repeated eigenvalues are split
 by rounding only, ``O(n eps rho)``, far below ``tol``; genuinely distinct eigenvalues closer than
 ``tol`` are merged (then the dual parts are those of the merged group, correct to ``O(tol)``).
@@ -55,7 +55,6 @@ True
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Sequence
@@ -79,22 +78,15 @@ def _resolve_tier(tier: Any) -> Tier:
         tier = tier_by_name(tier)
     if not isinstance(tier, Tier):
         raise TypeError(f"expected a tier, got {type(tier).__name__}")
-    if tier.name not in ("float64", "mp"):
+    if not tier.floating:
         raise ValueError(f"hermitian_eig runs in the float64 or mp tier, not {tier.describe()}")
     return tier
 
 
-def _eps(tier: Tier) -> Any:
-    return np.finfo(np.float64).eps if tier.name == "float64" else tier.ctx.eps
-
-
-def _sqrt(tier: Tier, value: Any) -> Any:
-    return math.sqrt(value) if tier.name == "float64" else tier.ctx.sqrt(value)
-
-
 def _clean(tier: Tier, value: Any) -> Any:
-    """A plain ``float`` in the float64 tier (numpy scalars otherwise leak into DualNumbers)."""
-    return float(value) if tier.name == "float64" else value
+    """The tier's own scalar: a plain ``float`` in float64 (numpy scalars otherwise leak into
+    DualNumbers), the value itself in mp."""
+    return tier.scalar(value)
 
 
 def _chi_eigh(H: QMatrix) -> tuple[list[Any], list[QMatrix]]:
@@ -102,7 +94,7 @@ def _chi_eigh(H: QMatrix) -> tuple[list[Any], list[QMatrix]]:
     tier = H.tier
     n = H.shape[0]
     chi = H.complex_adjoint()
-    if tier.name == "float64":
+    if tier.native:
         values, vectors = np.linalg.eigh(chi)
         order = np.argsort(-values, kind="stable")
         out_values = [float(values[i]) for i in order]
@@ -150,7 +142,7 @@ def _group(values: Sequence[Any], tol: Any) -> list[list[int]]:
 def _default_tol(tier: Tier, n: int, values: Sequence[Any]) -> Any:
     rho = max((abs(v) for v in values), default=0)
     scale = rho if rho > 1 else 1
-    return n * _sqrt(tier, _eps(tier)) * scale
+    return n * tier.sqrt(tier.eps) * scale
 
 
 def _quaternion_eigh(H: QMatrix, tol: Any = None) -> tuple[list[tuple[Any, int]], QMatrix, Any]:
@@ -177,7 +169,7 @@ def _quaternion_eigh(H: QMatrix, tol: Any = None) -> tuple[list[tuple[Any, int]]
             residuals = [_project_out(c, basis) for c in candidates]
             norms = [r.norm_squared() for r in residuals]
             best = max(range(len(residuals)), key=lambda i: norms[i])
-            norm = _sqrt(tier, norms[best])
+            norm = tier.sqrt(norms[best])
             if not norm > 0.25:
                 raise ArithmeticError("the eigenvectors of a group do not span a quaternion subspace of the "
                                       "expected dimension (tolerance policy failed)")
@@ -290,7 +282,7 @@ def hermitian_eig(A: DQMatrix, tier: Any, tol: Any = None, dual_tol: Any = None)
     A = A.to_tier(tier)
     scale = max(1.0, tier.max_abs(A.data))
     defect = A.max_abs_difference(A.H)
-    if defect > 100 * n * float(_eps(tier)) * scale:
+    if defect > 100 * n * float(tier.eps) * scale:
         raise ValueError(f"the matrix is not Hermitian (max |A^* - A| = {defect:.3g})")
     st, du = A.standard, A.dual
 

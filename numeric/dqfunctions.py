@@ -1,15 +1,18 @@
 """Single dual quaternions and the dual quaternion functions of paper sdqo, Sections 2.2, 2.3 and 3.
 
 A quaternion is a 4-tuple ``(q0, q1, q2, q3) = q0 + q1 i + q2 j + q3 k`` in the component order
-of :mod:`numeric.conventions`; a :class:`DualQuaternion` ``q^ = q + q_d eps`` (3) holds two such
-tuples.  Products are driven by :data:`numeric.conventions.QUATERNION_TABLE`.  Scalars may be
+of :mod:`dqverify.conventions`; a :class:`DualQuaternion` ``q^ = q + q_d eps`` (3) holds two such
+tuples.  Products are driven by :data:`dqverify.conventions.QUATERNION_TABLE`.  Scalars may be
 ``int``, ``Fraction``, ``fmpq`` (exact), ``mpf`` (mp) or ``float``.
 
-Functions that need transcendental values (``sqrt``, ``exp``, ``log``, ``cos``, ...) take ``ctx``:
+Functions that need transcendental values (``sqrt``, ``exp``, ``log``, ``cos``, ...) take ``ctx``,
+which names the tier whose functions they use (:class:`numeric.tiers.Tier`: ``scalar``, ``sqrt``,
+``exp``, ``log``, ``cos``, ``sin``, ``atan2``, ``eps``):
 
-* ``None``: float64, through :mod:`math`;
-* an ``mpmath.MPContext`` (or an :class:`numeric.tiers.MpTier`, whose private context is used):
-  the mp tier.  The global ``mpmath.mp`` is never used.
+* ``None``: the float64 tier, through :mod:`math`;
+* an ``mpmath.MPContext`` (wrapped by :meth:`numeric.tiers.MpTier.around`) or an
+  :class:`numeric.tiers.MpTier` (or any tier with ``floating`` arithmetic): the mp tier.
+  The global ``mpmath.mp`` is never used.
 
 Exact rationals stay exact wherever the formula is rational: ``+``, ``-``, ``*``, ``conj``,
 ``inverse`` and the magnitude (5) when ``|q|`` is rational.
@@ -41,15 +44,13 @@ True
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Iterable, Sequence
 
-import flint
-
 from dqverify.conventions import QUATERNION_TABLE
 from .dual import DualNumber, _div, _is_scalar, scalar_sqrt
+from .tiers import FLOAT64, MpTier, Tier
 
 __all__ = [
     "DualQuaternion",
@@ -70,68 +71,29 @@ Quaternion = tuple  # a 4-tuple of scalars
 
 
 # --------------------------------------------------------------------------------------------
-# contexts
+# the tier of a ``ctx`` argument
 # --------------------------------------------------------------------------------------------
-class _FloatOps:
-    """float64 transcendental functions (math)."""
-
-    name = "float64"
-    eps = 2.0 ** -52
-    pi = math.pi
-
-    @staticmethod
-    def convert(value: Any) -> float:
-        if isinstance(value, flint.fmpq):
-            return int(value.p) / int(value.q)
-        return float(value)
-
-    sqrt = staticmethod(math.sqrt)
-    exp = staticmethod(math.exp)
-    log = staticmethod(math.log)
-    cos = staticmethod(math.cos)
-    sin = staticmethod(math.sin)
-    atan2 = staticmethod(math.atan2)
-
-
-class _MpOps:
-    """mp functions of one private ``mpmath.MPContext``."""
-
-    name = "mp"
-
-    def __init__(self, ctx: Any):
-        self.ctx = ctx
-        self.eps = ctx.eps
-        self.pi = ctx.pi
-        self.sqrt, self.exp, self.log = ctx.sqrt, ctx.exp, ctx.ln
-        self.cos, self.sin, self.atan2 = ctx.cos, ctx.sin, ctx.atan2
-
-    def convert(self, value: Any) -> Any:
-        if isinstance(value, Fraction):
-            return self.ctx.mpf(value.numerator) / value.denominator
-        if isinstance(value, flint.fmpq):
-            return self.ctx.mpf(int(value.p)) / int(value.q)
-        if isinstance(value, flint.fmpz):
-            return self.ctx.mpf(int(value))
-        return self.ctx.mpf(value)
-
-
-def _ops(ctx: Any):
+def _tier(ctx: Any) -> Tier:
+    """The tier whose arithmetic and functions ``ctx`` asks for: ``None`` is float64; an mpmath
+    context or an mp tier is mp (any tier with ``floating`` arithmetic is taken as it is)."""
     if ctx is None:
-        return _FloatOps()
-    if hasattr(ctx, "ctx") and hasattr(ctx.ctx, "mpf"):       # an MpTier
-        ctx = ctx.ctx
+        return FLOAT64
+    if isinstance(ctx, Tier):
+        if not ctx.floating:
+            raise TypeError(f"ctx must be None (float64) or an mpmath context / mp tier, not the "
+                            f"{ctx.describe()} tier (the sdqo functions round)")
+        return ctx
     if hasattr(ctx, "mpf") and hasattr(ctx, "sqrt"):
-        return _MpOps(ctx)
+        return MpTier.around(ctx)
     raise TypeError(f"ctx must be None (float64) or an mpmath context / mp tier, not {type(ctx).__name__}")
 
 
 def _mp_context(ctx: Any) -> Any:
-    """The mpmath context (or None) to hand to :func:`numeric.dual.scalar_sqrt`."""
+    """The mpmath context (or None) to hand to :func:`numeric.dual.scalar_sqrt`: ``None`` keeps
+    exact values exact there, and float64 values take float64 roots by their type."""
     if ctx is None:
         return None
-    if hasattr(ctx, "ctx") and hasattr(ctx.ctx, "mpf"):
-        return ctx.ctx
-    return ctx
+    return getattr(_tier(ctx), "ctx", None)
 
 
 # --------------------------------------------------------------------------------------------
@@ -145,7 +107,7 @@ def _q(values: Iterable[Any]) -> Quaternion:
 
 
 def qmul(a: Sequence[Any], b: Sequence[Any]) -> Quaternion:
-    """Hamilton product ``ab`` written from :data:`numeric.conventions.QUATERNION_TABLE`.
+    """Hamilton product ``ab`` written from :data:`dqverify.conventions.QUATERNION_TABLE`.
 
     >>> qmul((0, 1, 0, 0), (0, 0, 1, 0))     # i j = k
     (0, 0, 0, 1)
@@ -189,10 +151,10 @@ def _qsub(a: Sequence[Any], b: Sequence[Any]) -> Quaternion:
     return tuple(x - y for x, y in zip(a, b))
 
 
-def _split(a: Sequence[Any], ops) -> tuple[Any, Any, Quaternion | None]:
+def _split(a: Sequence[Any], tier: Tier) -> tuple[Any, Any, Quaternion | None]:
     """``a = a0 + alpha u`` with ``alpha = |Im a| >= 0``; ``u`` (4-tuple) is None when ``alpha = 0``."""
     a0 = a[0]
-    alpha = ops.sqrt(a[1] * a[1] + a[2] * a[2] + a[3] * a[3])
+    alpha = tier.sqrt(a[1] * a[1] + a[2] * a[2] + a[3] * a[3])
     if alpha == 0:
         return a0, alpha, None
     return a0, alpha, (0 * a0, a[1] / alpha, a[2] / alpha, a[3] / alpha)
@@ -201,14 +163,14 @@ def _split(a: Sequence[Any], ops) -> tuple[Any, Any, Quaternion | None]:
 def quaternion_exp(q: Sequence[Any], ctx: Any = None) -> Quaternion:
     """``e^q = e^{q0} (cos|v| + (v/|v|) sin|v|)`` for ``q = q0 + v``; for imaginary ``q = (theta/2) x``
     this is the unit quaternion (1) of paper sdqo."""
-    ops = _ops(ctx)
-    a = tuple(ops.convert(c) for c in _q(q))
-    a0, alpha, u = _split(a, ops)
-    scale = ops.exp(a0)
+    tier = _tier(ctx)
+    a = tuple(tier.scalar(c) for c in _q(q))
+    a0, alpha, u = _split(a, tier)
+    scale = tier.exp(a0)
     if u is None:
         return (scale, 0 * scale, 0 * scale, 0 * scale)
-    s = scale * ops.sin(alpha)
-    return (scale * ops.cos(alpha), s * u[1], s * u[2], s * u[3])
+    s = scale * tier.sin(alpha)
+    return (scale * tier.cos(alpha), s * u[1], s * u[2], s * u[3])
 
 
 def quaternion_log(q: Sequence[Any], ctx: Any = None) -> Quaternion:
@@ -217,43 +179,43 @@ def quaternion_log(q: Sequence[Any], ctx: Any = None) -> Quaternion:
 
     Raises ``ValueError`` for ``q = 0`` and for negative real ``q`` (no unique axis).
     """
-    ops = _ops(ctx)
-    a = tuple(ops.convert(c) for c in _q(q))
+    tier = _tier(ctx)
+    a = tuple(tier.scalar(c) for c in _q(q))
     n2 = qnorm2(a)
     if n2 == 0:
         raise ValueError("the zero quaternion has no logarithm")
-    a0, alpha, u = _split(a, ops)
-    real = ops.log(n2) / 2
+    a0, alpha, u = _split(a, tier)
+    real = tier.log(n2) / 2
     if u is None:
         if a0 < 0:
             raise ValueError("a negative real quaternion has no principal logarithm (the axis is arbitrary)")
         return (real, 0 * real, 0 * real, 0 * real)
-    angle = ops.atan2(alpha, a0)
+    angle = tier.atan2(alpha, a0)
     return (real, angle * u[1], angle * u[2], angle * u[3])
 
 
 def rotation_quaternion(theta: Any, axis: Sequence[Any], ctx: Any = None) -> Quaternion:
     """(1): ``q = cos(theta/2) + sin(theta/2)(x1 i + x2 j + x3 k)`` for a unit axis ``(x1, x2, x3)``."""
-    ops = _ops(ctx)
-    x = _axis(axis, ops)
-    half = ops.convert(theta) / 2
-    c, s = ops.cos(half), ops.sin(half)
+    tier = _tier(ctx)
+    x = _axis(axis, tier)
+    half = tier.scalar(theta) / 2
+    c, s = tier.cos(half), tier.sin(half)
     return (c, s * x[0], s * x[1], s * x[2])
 
 
 def axis_angle(q: Sequence[Any], ctx: Any = None) -> tuple[Any, tuple[Any, Any, Any]]:
     """Inverse of (1) for a unit quaternion: ``(theta, (x1, x2, x3))`` with ``theta`` in ``[0, 2 pi]``
     (``theta = 2 |ln q|`` by (2)).  ``theta = 0`` returns the axis ``(1, 0, 0)`` by convention."""
-    ops = _ops(ctx)
+    tier = _tier(ctx)
     log = quaternion_log(q, ctx)
-    half = ops.sqrt(log[1] * log[1] + log[2] * log[2] + log[3] * log[3])
+    half = tier.sqrt(log[1] * log[1] + log[2] * log[2] + log[3] * log[3])
     if half == 0:
-        one = ops.convert(1)
+        one = tier.scalar(1)
         return 0 * one, (one, 0 * one, 0 * one)
     return 2 * half, (log[1] / half, log[2] / half, log[3] / half)
 
 
-def _axis(axis: Sequence[Any], ops) -> tuple[Any, Any, Any]:
+def _axis(axis: Sequence[Any], tier: Tier) -> tuple[Any, Any, Any]:
     values = tuple(axis)
     if len(values) == 4:
         if values[0] != 0:
@@ -261,14 +223,14 @@ def _axis(axis: Sequence[Any], ops) -> tuple[Any, Any, Any]:
         values = values[1:]
     if len(values) != 3:
         raise ValueError("an axis has 3 components")
-    x = tuple(ops.convert(v) for v in values)
+    x = tuple(tier.scalar(v) for v in values)
     n2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
-    if abs(n2 - 1) > 1000 * ops.eps:
+    if abs(n2 - 1) > 1000 * tier.eps:
         raise ValueError(f"the rotation axis must be a unit vector (|x|^2 = {n2})")
     return x
 
 
-def _vector3(p: Sequence[Any], ops) -> Quaternion:
+def _vector3(p: Sequence[Any], tier: Tier) -> Quaternion:
     values = tuple(p)
     if len(values) == 4:
         if values[0] != 0:
@@ -276,7 +238,7 @@ def _vector3(p: Sequence[Any], ops) -> Quaternion:
         values = values[1:]
     if len(values) != 3:
         raise ValueError("a translation has 3 components")
-    x = tuple(ops.convert(v) for v in values)
+    x = tuple(tier.scalar(v) for v in values)
     return (0 * x[0], x[0], x[1], x[2])
 
 
@@ -327,10 +289,10 @@ class DualQuaternion:
         ``theta`` in radians, ``axis`` a unit 3-vector (or imaginary 4-tuple), ``p`` the
         translation ``p^b`` as a 3-vector (or imaginary 4-tuple); ``ctx`` None (float64) or mp.
         """
-        ops = _ops(ctx)
+        tier = _tier(ctx)
         q = rotation_quaternion(theta, axis, ctx)
-        pq = _vector3(p, ops)
-        return cls(q, _qscale(qmul(q, pq), ops.convert(Fraction(1, 2))))
+        pq = _vector3(p, tier)
+        return cls(q, _qscale(qmul(q, pq), tier.scalar(Fraction(1, 2))))
 
     def to_tuple(self) -> tuple:
         return self.to_vector8()
@@ -460,16 +422,16 @@ class DualQuaternion:
         """
         if terms is not None:
             return self._exp_series(ctx, terms)
-        ops = _ops(ctx)
-        a = tuple(ops.convert(c) for c in self.st)
-        b = tuple(ops.convert(c) for c in self.du)
+        tier = _tier(ctx)
+        a = tuple(tier.scalar(c) for c in self.st)
+        b = tuple(tier.scalar(c) for c in self.du)
         ea = quaternion_exp(a, ctx)
-        a0, alpha, u = _split(a, ops)
+        a0, alpha, u = _split(a, tier)
         if u is None:
             return DualQuaternion(ea, _qscale(b, ea[0]))
         b_par, b_perp = _parallel_split(b, u)
-        sinc = ops.sin(alpha) / alpha
-        dual = _qadd(qmul(b_par, ea), _qscale(b_perp, ops.exp(a0) * sinc))
+        sinc = tier.sin(alpha) / alpha
+        dual = _qadd(qmul(b_par, ea), _qscale(b_perp, tier.exp(a0) * sinc))
         return DualQuaternion(ea, dual)
 
     def _exp_series(self, ctx: Any, terms: int) -> "DualQuaternion":
@@ -478,7 +440,7 @@ class DualQuaternion:
         if ctx == "exact":
             conv = (lambda v: v)
         else:
-            conv = _ops(ctx).convert
+            conv = _tier(ctx).scalar
         x = DualQuaternion(tuple(conv(c) for c in self.st), tuple(conv(c) for c in self.du))
         one = conv(1)
         zero = 0 * one
@@ -500,17 +462,17 @@ class DualQuaternion:
 
         Raises ``ValueError`` for infinitesimal ``q^`` and negative real ``q``.
         """
-        ops = _ops(ctx)
-        q = tuple(ops.convert(c) for c in self.st)
-        qd = tuple(ops.convert(c) for c in self.du)
+        tier = _tier(ctx)
+        q = tuple(tier.scalar(c) for c in self.st)
+        qd = tuple(tier.scalar(c) for c in self.du)
         a = quaternion_log(q, ctx)
-        a0, alpha, u = _split(a, ops)
+        a0, alpha, u = _split(a, tier)
         if u is None:
             return DualQuaternion(a, _qscale(qd, 1 / q[0]))
         d_par, d_perp = _parallel_split(qd, u)
-        sinc = ops.sin(alpha) / alpha
+        sinc = tier.sin(alpha) / alpha
         inv = qinv(q)
-        b = _qadd(qmul(d_par, inv), _qscale(d_perp, 1 / (ops.exp(a0) * sinc)))
+        b = _qadd(qmul(d_par, inv), _qscale(d_perp, 1 / (tier.exp(a0) * sinc)))
         return DualQuaternion(a, b)
 
     # --- comparison ------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ printed condition and formula with brute force on the real linear system
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Callable
 
 import numpy as np
@@ -287,7 +288,7 @@ def corollary35(A: DQMatrix, B: DQMatrix, eta: str):
 
     def general(U1, U2, U3, U4, U5) -> DQMatrix:
         X = t32.general(U1, U2, U3, U4, U5)
-        return (X + X.eta_conjugate(eta)).scale(EXACT.scalar(1) / 2 if X.tier.name == "exact" else 0.5)
+        return (X + X.eta_conjugate(eta)).scale(Fraction(1, 2))        # exactly 1/2 in every tier
 
     return t32, conditions, general
 

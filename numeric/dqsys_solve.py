@@ -85,8 +85,8 @@ def _shape(M: DQMatrix) -> str:
 def _check_exact(name: str, M: Any) -> DQMatrix:
     if not isinstance(M, DQMatrix):
         raise DQSysInputError(f"{name} must be a DQMatrix, got {type(M).__name__}")
-    if M.tier.name != "exact":
-        raise DQSysInputError(f"{name} is in the {M.tier.name} tier; solve_dqsys is exact only "
+    if not M.tier.is_exact:
+        raise DQSysInputError(f"{name} is in the {M.tier.describe()} tier; solve_dqsys is exact only "
                               f"(convert with .to_tier(EXACT))")
     if 0 in M.shape:
         raise DQSysInputError(f"{name} is {_shape(M)}; matrices must have at least one row and column")

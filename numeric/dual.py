@@ -24,12 +24,13 @@ DualNumber(std=Fraction(3, 2), dual=Fraction(1, 1))
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 import flint
+
+from .tiers import EXACT, FLOAT64, MpTier, rational_sqrt
 
 __all__ = ["DualNumber", "scalar_sqrt", "as_dual"]
 
@@ -45,24 +46,17 @@ def _div(a: Any, b: Any) -> Any:
     return a / b
 
 
-def _exact_sqrt_fraction(value: Fraction) -> Fraction:
-    if value < 0:
-        raise ValueError(f"square root of a negative number {value}")
-    num, den = value.numerator, value.denominator
-    rn, rd = math.isqrt(num), math.isqrt(den)
-    if rn * rn != num or rd * rd != den:
-        raise ValueError(f"{value} is not the square of a rational; the exact tier has no square roots")
-    return Fraction(rn, rd)
-
-
 def scalar_sqrt(value: Any, ctx: Any = None) -> Any:
     """Square root of a nonnegative real scalar in its own tier.
 
-    * ``float``: :func:`math.sqrt`;
-    * ``mpf``: ``ctx.sqrt`` (``ctx`` an ``mpmath.MPContext``; when omitted, the value's own context);
+    The scalar's type says which tier it belongs to; the root is that tier's
+    (:meth:`numeric.tiers.Tier.sqrt`), so square roots are taken in one place:
+
+    * ``float``: the float64 tier (:func:`math.sqrt`);
+    * ``mpf``: the mp tier of ``ctx`` (an ``mpmath.MPContext``; when omitted, the value's own context);
     * ``int`` / ``Fraction`` / ``fmpq``: exact, only for squares of rationals (``ValueError``
-      otherwise).  With an mp ``ctx`` given, an exact value is instead rounded into ``ctx`` and
-      its mp square root returned.
+      otherwise; :func:`numeric.tiers.rational_sqrt`), and of the same type.  With an mp ``ctx``
+      given, an exact value is instead rounded into ``ctx`` and its mp square root returned.
 
     >>> scalar_sqrt(Fraction(16, 9)), scalar_sqrt(flint.fmpq(1, 4)), scalar_sqrt(2.25)
     (Fraction(4, 3), 1/2, 1.5)
@@ -70,23 +64,19 @@ def scalar_sqrt(value: Any, ctx: Any = None) -> Any:
     if isinstance(value, bool):
         raise TypeError("booleans are not numbers here")
     if isinstance(value, float):
-        return math.sqrt(value)
+        return FLOAT64.sqrt(value)
     if _is_mpf(value):
-        context = ctx if ctx is not None else value.context
-        return context.sqrt(value)
+        return MpTier.around(ctx if ctx is not None else value.context).sqrt(value)
     if ctx is not None and hasattr(ctx, "mpf"):
-        if isinstance(value, flint.fmpq):
-            return ctx.sqrt(ctx.mpf(int(value.p)) / int(value.q))
-        fraction = Fraction(value)
-        return ctx.sqrt(ctx.mpf(fraction.numerator) / fraction.denominator)
+        tier = MpTier.around(ctx)
+        return tier.sqrt(tier.scalar(value))
     if isinstance(value, flint.fmpq):
-        root = _exact_sqrt_fraction(Fraction(int(value.p), int(value.q)))
-        return flint.fmpq(root.numerator, root.denominator)
+        return EXACT.sqrt(value)
     if isinstance(value, (int, Fraction)):
-        root = _exact_sqrt_fraction(Fraction(value))
+        root = rational_sqrt(Fraction(value))
         return root if root.denominator != 1 or isinstance(value, Fraction) else int(root)
     try:                                  # numpy floats and other float-likes
-        return math.sqrt(float(value))
+        return FLOAT64.sqrt(float(value))
     except TypeError as exc:              # pragma: no cover - defensive
         raise TypeError(f"no square root for {type(value).__name__}") from exc
 

@@ -6,8 +6,9 @@ rectangular, rank-deficient or inconsistent.  That is the property the structure
 ``AX - YB = C`` solver relies on (:mod:`numeric.axyb_structured`).
 
 Vectors are flat 1-D arrays of the tier (float64 arrays, or object arrays of ``mpf``); the
-operator is a pair of callables ``apply`` / ``apply_adjoint``.  Stopping rules are the
-paper's S1 (``||r|| <= btol ||b|| + atol ||A|| ||x||``, a compatible system) and S2
+operator is a pair of callables ``apply`` / ``apply_adjoint``.  The tier supplies the square
+roots (:meth:`numeric.tiers.Tier.sqrt`) and the default tolerance, ``32 eps``.  Stopping rules
+are the paper's S1 (``||r|| <= btol ||b|| + atol ||A|| ||x||``, a compatible system) and S2
 (``||A^T r|| <= atol ||A|| ||r||``, a least-squares solution).
 
 >>> import numpy as np
@@ -19,7 +20,6 @@ True
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -27,23 +27,11 @@ import numpy as np
 
 from .tiers import Tier
 
-__all__ = ["LSQRRun", "lsqr", "tier_sqrt", "tier_eps"]
-
-
-def tier_sqrt(tier: Tier, value: Any) -> Any:
-    """Square root in the tier's arithmetic (float64 or the mp tier's private context)."""
-    if tier.name == "mp":
-        return tier.ctx.sqrt(value)
-    return math.sqrt(float(value))
-
-
-def tier_eps(tier: Tier) -> float:
-    """Unit roundoff of a numerical tier."""
-    return float(tier.ctx.eps) if tier.name == "mp" else 2.0 ** -52
+__all__ = ["LSQRRun", "lsqr"]
 
 
 def _norm(tier: Tier, v: np.ndarray) -> Any:
-    return tier_sqrt(tier, np.dot(v, v))
+    return tier.sqrt(np.dot(v, v))
 
 
 @dataclass(frozen=True)
@@ -63,7 +51,7 @@ def lsqr(tier: Tier, apply: Callable[[np.ndarray], np.ndarray], apply_adjoint: C
          b: np.ndarray, *, tol: float | None = None, maxiter: int = 1000) -> LSQRRun:
     """Minimal-norm least-squares solution of ``A x = b`` for the operator ``A`` given by
     ``apply`` (``x -> A x``) and ``apply_adjoint`` (``y -> A^T y``)."""
-    tol = 32 * tier_eps(tier) if tol is None else tol
+    tol = 32 * float(tier.eps) if tol is None else tol
     with tier.context():
         zero = tier.scalar(0)
         beta = bnorm = _norm(tier, b)
@@ -93,7 +81,7 @@ def lsqr(tier: Tier, apply: Callable[[np.ndarray], np.ndarray], apply_adjoint: C
             if alpha != 0:
                 v = v / alpha
             anorm_sq += alpha * alpha
-            rho = tier_sqrt(tier, rhobar * rhobar + beta * beta)
+            rho = tier.sqrt(rhobar * rhobar + beta * beta)
             c, s = rhobar / rho, beta / rho
             theta = s * alpha
             rhobar = -c * alpha
@@ -102,12 +90,12 @@ def lsqr(tier: Tier, apply: Callable[[np.ndarray], np.ndarray], apply_adjoint: C
             x += w * (phi / rho)
             w = v - w * (theta / rho)
             xnorm_sq = np.dot(x, x)
-            anorm = tier_sqrt(tier, anorm_sq)
+            anorm = tier.sqrt(anorm_sq)
             relative_residual = float(phibar / bnorm)
             normal = float(abs(phibar * alpha * c) / (anorm * phibar)) if phibar != 0 else 0.0
             residuals.append(relative_residual)
             normals.append(normal)
-            if phibar <= tol * bnorm + tol * anorm * tier_sqrt(tier, xnorm_sq):
+            if phibar <= tol * bnorm + tol * anorm * tier.sqrt(xnorm_sq):
                 reason, converged = "compatible system solved (S1)", True
                 break
             if normal <= tol:

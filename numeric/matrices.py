@@ -1,7 +1,7 @@
 """Quaternion and dual quaternion matrices in any tier.
 
 A :class:`QMatrix` holds a read-only array of shape ``(4, m, n)``; a :class:`DQMatrix`
-holds ``(8, m, n)`` in the component order of :mod:`numeric.conventions`.  Both are
+holds ``(8, m, n)`` in the component order of :mod:`dqverify.conventions`.  Both are
 immutable values: every operation returns a new matrix, and the arrays are flagged
 read-only so nobody can change a value in place.
 
@@ -31,7 +31,7 @@ from dqverify.conventions import (
     QUATERNION_TABLE,
 )
 
-from .tiers import EXACT, Tier, to_fraction
+from .tiers import EXACT, Tier, TierMismatchError, common_tier, to_fraction
 
 __all__ = ["QMatrix", "DQMatrix", "quaternion_unit"]
 
@@ -46,7 +46,7 @@ def _quaternion_matmul(tier: Tier, left: np.ndarray, right: np.ndarray) -> np.nd
     """Product of two (4, m, n) and (4, n, p) component arrays, from QUATERNION_TABLE."""
     if left.shape[2] != right.shape[1]:
         raise ValueError(f"cannot multiply {left.shape[1]}x{left.shape[2]} by {right.shape[1]}x{right.shape[2]}")
-    if tier.name == "exact" and left.shape[1] * left.shape[2] * right.shape[2] >= _FLINT_PRODUCT_SIZE:
+    if tier.is_exact and left.shape[1] * left.shape[2] * right.shape[2] >= _FLINT_PRODUCT_SIZE:
         return _quaternion_matmul_flint(tier, left, right)
     out = tier.zeros((4, left.shape[1], right.shape[2]))
     with tier.context():
@@ -160,7 +160,7 @@ class _Hyper:
     @classmethod
     def block(cls, rows: Sequence[Sequence["_Hyper"]]):
         """Block matrix from rows of blocks (every block in one tier; widths and heights must agree)."""
-        tier = rows[0][0].tier
+        tier = common_tier(*(b.tier for row in rows for b in row), what="the blocks are in different tiers")
         data = np.concatenate([np.concatenate([b.data for b in row], axis=2) for row in rows], axis=1)
         return cls(data, tier)
 
@@ -203,8 +203,8 @@ class _Hyper:
             raise TypeError(f"cannot combine {type(self).__name__} with {type(other).__name__}")
         if other.shape != self.shape:
             raise ValueError(f"shapes differ: {self.shape} and {other.shape}")
-        if other.tier.name != self.tier.name:
-            raise ValueError(f"tiers differ: {self.tier.describe()} and {other.tier.describe()}; convert with to_tier")
+        if other.tier != self.tier:
+            raise TierMismatchError(self.tier, other.tier, f"cannot combine two {type(self).__name__}s of different tiers")
 
     def __add__(self, other: "_Hyper"):
         self._check_same(other)
@@ -317,8 +317,15 @@ class _Hyper:
         return [[[to_fraction(v) for v in row] for row in comp] for comp in self._data]
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, type(self)) and other.tier.name == self.tier.name and self.shape == other.shape \
-            and bool((self._data == other._data).all())
+        """Equal values in one tier.  Matrices of two tiers are not compared silently (is a
+        float64 matrix equal to the exact one it was rounded from?): that raises
+        :class:`numeric.tiers.TierMismatchError`; :meth:`exactly_equals` compares across tiers."""
+        if not isinstance(other, type(self)):
+            return False
+        if other.tier != self.tier:
+            raise TierMismatchError(self.tier, other.tier, f"cannot compare two {type(self).__name__}s of different "
+                                    f"tiers (exactly_equals compares their rational values)")
+        return self.shape == other.shape and bool((self._data == other._data).all())
 
     def __hash__(self) -> int:
         return hash((type(self).__name__, self.shape, tuple(str(v) for v in self._data.flat)))
@@ -346,8 +353,8 @@ class QMatrix(_Hyper):
     def __matmul__(self, other: "QMatrix") -> "QMatrix":
         if not isinstance(other, QMatrix):
             return NotImplemented
-        if other.tier.name != self.tier.name:
-            raise ValueError("tiers differ; convert with to_tier")
+        if other.tier != self.tier:
+            raise TierMismatchError(self.tier, other.tier, "cannot multiply quaternion matrices of different tiers")
         return QMatrix(_quaternion_matmul(self._tier, self._data, other._data), self._tier)
 
     def conjugate(self) -> "QMatrix":
@@ -393,18 +400,12 @@ class QMatrix(_Hyper):
         """
         tier = self._tier
         a0, a1, a2, a3 = (self._data[c] for c in range(4))
-        if tier.name == "float64":
+        if tier.native:                                   # complex128 arrays, for LAPACK
             z1 = a0 + 1j * a1
             z2 = a2 + 1j * a3
             return np.block([[z1, z2], [-np.conj(z2), np.conj(z1)]])
-        if tier.name == "mp":
-            ctx = tier.ctx
-            make = np.vectorize(lambda re, im: ctx.mpc(re, im), otypes=[object])
-        elif tier.name == "ball":
-            import flint
-            make = np.vectorize(lambda re, im: flint.acb(re, im), otypes=[object])
-        else:
-            raise NotImplementedError("the exact tier has no complex rationals; use real_representation()")
+        tier.complex(0, 0)              # a tier without complex numbers (exact) refuses, even for 0 x 0
+        make = np.vectorize(tier.complex, otypes=[object])
         with tier.context():
             z1, z1c = make(a0, a1), make(a0, -a1)
             z2, z2c = make(a2, a3), make(a2, -a3)
@@ -416,7 +417,7 @@ class QMatrix(_Hyper):
         rows, cols = chi.shape
         m, n = rows // 2, cols // 2
         z1, z2 = chi[:m, :n], chi[:m, n:]
-        if tier.name == "float64":
+        if tier.native:
             return cls(np.stack([z1.real, z1.imag, z2.real, z2.imag]), tier)
         real = np.vectorize(lambda z: z.real, otypes=[object])
         imag = np.vectorize(lambda z: z.imag, otypes=[object])
@@ -433,8 +434,8 @@ class DQMatrix(_Hyper):
     def from_parts(cls, standard: QMatrix, dual: QMatrix) -> "DQMatrix":
         if standard.shape != dual.shape:
             raise ValueError(f"standard part is {standard.shape}, dual part {dual.shape}")
-        if standard.tier.name != dual.tier.name:
-            raise ValueError("tiers of the parts differ")
+        if standard.tier != dual.tier:
+            raise TierMismatchError(standard.tier, dual.tier, "the standard and dual parts are in different tiers")
         return cls(np.concatenate([standard.data, dual.data]), standard.tier)
 
     @property
@@ -490,13 +491,6 @@ class DQMatrix(_Hyper):
 
     def norm_FR(self) -> Any:
         """``||X||_{F^R} = sqrt(||X_st||_F^2 + ||X_I||_F^2)`` (paper axyb, Section 2.1)."""
-        total = self.norm_squared()
-        tier = self._tier
-        if tier.name == "float64":
-            return math.sqrt(total)
-        if tier.name == "mp":
-            return tier.ctx.sqrt(total)
-        if tier.name == "ball":
-            with tier.context():
-                return total.nonnegative_part().sqrt()     # a sum of squares is >= 0
-        raise ValueError("the exact tier has no square roots; compare norm_squared() instead")
+        if self._tier.is_exact:          # a norm is seldom rational: say so before summing
+            raise ValueError("the exact tier has no square roots; compare norm_squared() instead")
+        return self._tier.sqrt(self.norm_squared(), nonnegative=True)      # a sum of squares is >= 0

@@ -26,16 +26,17 @@ __all__ = ["quaternion_rank", "quaternion_pinv", "penrose_residuals", "left_proj
 
 
 def _numeric_rank_from_chi(tier: Tier, chi: np.ndarray, tol: float | None) -> int:
-    if tier.name == "float64":
+    """Rank of ``chi`` by the tier's :meth:`~numeric.tiers.Tier.rank_cutoff` (LAPACK for a native
+    tier, mpmath's SVD otherwise), halved and rounded up."""
+    if tier.native:
         sigma = np.linalg.svd(chi, compute_uv=False)
-        cut = tol if tol is not None else max(chi.shape) * np.finfo(float).eps * (sigma[0] if sigma.size else 0.0)
+        cut = tier.rank_cutoff(sigma[0] if sigma.size else 0.0, chi.shape, tol)
         count = int((sigma > cut).sum())
     else:
         ctx = tier.ctx
         sigma = ctx.svd_c(ctx.matrix(chi.tolist()), compute_uv=False)
         values = [sigma[i] for i in range(sigma.rows)]
-        top = values[0] if values else ctx.mpf(0)
-        cut = ctx.mpf(tol) if tol is not None else max(chi.shape) * ctx.eps * top
+        cut = tier.rank_cutoff(values[0] if values else ctx.mpf(0), chi.shape, tol)
         count = sum(1 for s in values if s > cut)
     return (count + 1) // 2
 
@@ -50,7 +51,7 @@ def quaternion_rank(matrix: QMatrix, tol: float | None = None) -> int:
     tier = matrix.tier
     if 0 in matrix.shape:
         return 0
-    if tier.name in ("exact", "ball"):
+    if not tier.floating:                 # exact ranks (of the midpoints, for balls)
         real_rank = tier.rank(matrix.real_representation())
         if real_rank % 4:
             raise ArithmeticError(f"real representation rank {real_rank} is not a multiple of 4")
@@ -66,21 +67,20 @@ def quaternion_pinv(matrix: QMatrix, tol: float | None = None) -> QMatrix:
     """
     tier = matrix.tier
     m, n = matrix.shape
-    if tier.name in ("exact", "ball"):
+    if not tier.floating:
         real_pinv = tier.pinv(matrix.real_representation())          # 4n x 4m
         return QMatrix.from_real_column(real_pinv[:, :m], tier)
     chi = matrix.complex_adjoint()
-    if tier.name == "float64":
+    if tier.native:
         u, sigma, vh = np.linalg.svd(chi, full_matrices=False)
-        cut = tol if tol is not None else max(chi.shape) * np.finfo(float).eps * (sigma[0] if sigma.size else 0.0)
+        cut = tier.rank_cutoff(sigma[0] if sigma.size else 0.0, chi.shape, tol)
         inv = np.array([1.0 / s if s > cut else 0.0 for s in sigma])
         chi_pinv = (vh.conj().T * inv) @ u.conj().T
         return QMatrix.from_complex_adjoint(chi_pinv, tier)
     ctx = tier.ctx
     u, sigma, v = ctx.svd_c(ctx.matrix(chi.tolist()), full_matrices=False)
     values = [sigma[i] for i in range(sigma.rows)]
-    top = values[0] if values else ctx.mpf(0)
-    cut = ctx.mpf(tol) if tol is not None else max(chi.shape) * ctx.eps * top
+    cut = tier.rank_cutoff(values[0] if values else ctx.mpf(0), chi.shape, tol)
     rows, cols = chi.shape
     out = np.empty((cols, rows), dtype=object)
     out[...] = ctx.mpc(0)

@@ -113,7 +113,7 @@ def quaternion_svd(Q: QMatrix) -> tuple[QMatrix, np.ndarray, QMatrix]:
     (n x n unitary) with ``U^H Q V`` real diagonal with ``s`` on its diagonal, to rounding.
     Any tier is accepted and converted to float64 first.
     """
-    if Q.tier.name != FLOAT64.name:
+    if Q.tier != FLOAT64:
         Q = Q.to_tier(FLOAT64)
     m, n = Q.shape
     if m == 0 or n == 0:
@@ -121,7 +121,7 @@ def quaternion_svd(Q: QMatrix) -> tuple[QMatrix, np.ndarray, QMatrix]:
     p = min(m, n)
     chi = Q.complex_adjoint()
     left, sigma, right_h = np.linalg.svd(chi, full_matrices=True)
-    tol = max(m, n) * np.finfo(np.float64).eps * sigma[0]
+    tol = FLOAT64.rank_cutoff(sigma[0], (m, n))
 
     xv, taken = _extend_basis(np.zeros((2 * n, 0), complex), right_h.conj().T, n, _accept_norm(n))
     rank = sum(1 for index in taken[:p] if index < sigma.size and sigma[index] > tol)

@@ -9,10 +9,44 @@ Precision is always local.  The mp tier owns a private ``mpmath.MPContext``; the
 tier sets it only inside :meth:`Tier.context`, a ``workprec`` block that restores it.
 
 Tolerance policy of the numerical tiers (float64, mp): a singular value counts as nonzero
-when ``sigma > max(rows, cols) * eps * sigma_max`` with ``eps`` the tier's unit roundoff
-(``2**-52`` for float64, ``2**(1 - prec)`` for mp), unless a caller passes ``tol``.
+when ``sigma > max(rows, cols) * eps * sigma_max`` with ``eps`` the tier's machine epsilon
+(``2**-52`` for float64, ``2**(1 - prec)`` for mp), unless a caller passes ``tol``
+(:meth:`Tier.rank_cutoff`).
 The exact tier decides rank exactly; the ball tier takes the rank from the exact
 midpoints and certifies the rest (see :meth:`BallTier.pinv`).
+
+A tier owns its numbers (issue #14).  Everything an algorithm needs to know about the arithmetic
+it runs in is asked of the tier, never read off its name:
+
+* what the numbers are: :attr:`Tier.eps` (the spacing of the numbers at 1, machine epsilon),
+  :attr:`Tier.digits` (decimal digits carried), :meth:`Tier.scalar`, :meth:`Tier.complex`;
+* what the tier can do: :attr:`Tier.floating` (plain rounding arithmetic at a fixed precision,
+  where SVD ranks with a cutoff, iterative solvers and eigensolvers apply: float64, mp),
+  :attr:`Tier.native` (hardware float64 in numpy arrays, handed to BLAS and LAPACK),
+  :attr:`Tier.encloses` (every value is a ball containing the true value), :attr:`Tier.is_exact`
+  and :attr:`Tier.certified` (answers are exact or enclosures: exact, ball);
+* its functions: :meth:`Tier.sqrt`, :meth:`Tier.exp`, :meth:`Tier.log`, :meth:`Tier.cos`,
+  :meth:`Tier.sin`, :meth:`Tier.atan2`, and :meth:`Tier.rank_cutoff`, the tolerance policy above.
+
+Machine epsilon is computed here and nowhere else, and so are the square roots of each tier.
+
+Tiers are values: two tiers are equal when they compute alike (same kind, same precision), so
+``mp_tier(40) == mp_tier(40)`` although each owns a private context.  Matrices of unequal tiers
+never combine silently: :class:`TierMismatchError` says which two met.
+
+>>> mp_tier(40) == mp_tier(40), mp_tier(40) == mp_tier(60), ball_tier(200) == ball_tier(200)
+(True, False, True)
+>>> len({FLOAT64, EXACT, mp_tier(40), mp_tier(40), ball_tier(100)})
+4
+>>> FLOAT64.eps == 2.0 ** -52 and 1.0 + FLOAT64.eps != 1.0 and 1.0 + FLOAT64.eps / 2 == 1.0
+True
+>>> mp = mp_tier(30); one = mp.scalar(1)
+>>> one + mp.eps != one and one + mp.eps / 2 == one        # the same definition in mp
+True
+>>> FLOAT64.digits, mp.digits, EXACT.digits, ball_tier(200).digits
+(17.0, 30.0, inf, 60.0)
+>>> EXACT.sqrt(EXACT.scalar("9/4")), FLOAT64.sqrt(2.25), str(mp_tier(20).sqrt(2))
+(3/2, 1.5, '1.4142135623730950488')
 
 >>> import numpy as np
 >>> A = EXACT.asarray([[1, 2], [2, 4]])
@@ -45,6 +79,9 @@ __all__ = [
     "ball_tier",
     "tier_by_name",
     "to_fraction",
+    "rational_sqrt",
+    "common_tier",
+    "TierMismatchError",
     "TIER_NAMES",
 ]
 
@@ -94,17 +131,169 @@ def to_fraction(value: Any) -> Fraction:
     raise TypeError(f"cannot read {type(value).__name__} as an exact number")
 
 
+def rational_sqrt(value: Fraction) -> Fraction:
+    """The exact square root of a nonnegative rational that is the square of a rational.
+
+    Rationals have no other square roots; ``ValueError`` says so rather than rounding.
+
+    >>> rational_sqrt(Fraction(16, 9))
+    Fraction(4, 3)
+    >>> rational_sqrt(Fraction(2))
+    Traceback (most recent call last):
+    ...
+    ValueError: 2 is not the square of a rational; the exact tier has no square roots
+    """
+    value = Fraction(value)
+    if value < 0:
+        raise ValueError(f"square root of a negative number {value}")
+    num, den = value.numerator, value.denominator
+    rn, rd = math.isqrt(num), math.isqrt(den)
+    if rn * rn != num or rd * rd != den:
+        raise ValueError(f"{value} is not the square of a rational; the exact tier has no square roots")
+    return Fraction(rn, rd)
+
+
+class TierMismatchError(ValueError):
+    """Values of two different tiers met in one operation.
+
+    Matrices never convert silently: ``mp(dps=40) + mp(dps=60)`` would otherwise compute at 40
+    digits and call the answer 60-digit-safe, or the other way round.  The caller decides which
+    tier the operation runs in and converts with ``.to_tier(...)``.  A ``ValueError``, so callers
+    that already refuse mixed tiers as bad input keep doing so.
+    """
+
+    def __init__(self, left: "Tier", right: "Tier", what: str = "values of two tiers do not combine"):
+        self.left, self.right = left, right
+        super().__init__(f"{what}: {left.describe()} and {right.describe()}; convert one to the other's tier "
+                         f"with .to_tier(...) first (e.g. X.to_tier(Y.tier))")
+
+
+def common_tier(*tiers: "Tier", what: str = "values of two tiers do not combine") -> "Tier":
+    """The one tier that all ``tiers`` are equal to; :class:`TierMismatchError` otherwise.
+
+    >>> common_tier(mp_tier(40), mp_tier(40)) == mp_tier(40)
+    True
+    >>> common_tier(mp_tier(40), mp_tier(60))
+    Traceback (most recent call last):
+    ...
+    dqverify.numeric.tiers.TierMismatchError: values of two tiers do not combine: mp(dps=40) and mp(dps=60); ...
+    """
+    first = tiers[0]
+    for other in tiers[1:]:
+        if other != first:
+            raise TierMismatchError(first, other, what)
+    return first
+
+
 class Tier:
-    """Interface of a tier.  Subclasses implement the scalar conversion and linear algebra."""
+    """Interface of a tier.  Subclasses implement the scalar conversion and linear algebra.
+
+    The flags say what a tier can do, so algorithms branch on capabilities, not on names:
+
+    ``is_exact``
+        values are exact rationals (fmpq): ranks, consistency and solutions are exact.
+    ``certified``
+        every answer is exact or a rigorous enclosure (exact, ball): ranks and consistency are
+        decided exactly, never by a tolerance.
+    ``floating``
+        plain rounding arithmetic at a fixed precision (float64, mp): SVD ranks with a cutoff,
+        Krylov solvers and eigensolvers apply, answers carry rounding errors.
+    ``native``
+        numpy float64 arrays (float64 only): products go to BLAS, SVDs and eigensolvers to
+        LAPACK, complex values are complex128.  The precision is the hardware's, fixed.
+    ``encloses``
+        every value is a ball known to contain the true value (ball): compare by containment,
+        report radii.
+    """
 
     name: str = "?"
     is_exact: bool = False
     certified: bool = False
+    floating: bool = False
+    native: bool = False
+    encloses: bool = False
 
-    # --- scalars and arrays -------------------------------------------------------------
-    def scalar(self, value: Any) -> Any:
+    # --- identity: tiers are values ----------------------------------------------------------
+    def _key(self) -> tuple:
+        """What makes two tiers compute alike: the kind and the precision."""
+        return (self.name,)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Tier):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    # --- what the numbers are ----------------------------------------------------------------
+    @property
+    def eps(self) -> Any:
+        """Machine epsilon, a scalar of the tier: the gap between 1 and the next number the tier
+        holds, so one rounding moves a value by at most ``eps / 2`` relative to it.  float64
+        ``2**-52``, mp ``ctx.eps = 2**(1 - prec)``, ball ``2**(1 - prec)`` (the midpoints' spacing;
+        the radii carry the rounding), exact 0.  The tolerances of the rounding tiers are
+        multiples of it."""
         raise NotImplementedError
 
+    @property
+    def digits(self) -> float:
+        """Decimal digits the tier's numbers carry (a float; ``inf`` for exact): float64 17 (the
+        digits that tell any two doubles apart), mp its ``dps``, ball ``floor(prec * log10 2)``.
+        Two values cannot be said to agree to more digits than this."""
+        raise NotImplementedError
+
+    def scalar(self, value: Any) -> Any:
+        """``value`` (a number of any tier, an int, Fraction or decimal string) as this tier's number."""
+        raise NotImplementedError
+
+    def complex(self, real: Any, imag: Any) -> Any:
+        """The complex number ``real + imag i`` of two of this tier's numbers (for the complex adjoint)."""
+        raise NotImplementedError(f"the {self.describe()} tier has no complex numbers; use the real representation")
+
+    # --- functions ---------------------------------------------------------------------------
+    def sqrt(self, value: Any, *, nonnegative: bool = False) -> Any:
+        """Square root in the tier's arithmetic.
+
+        ``nonnegative=True`` says the caller knows the true value is ``>= 0`` (a sum of squares):
+        an enclosure may then drop the negative part of its ball instead of giving up.  The
+        exact tier returns exact roots of rational squares only (``ValueError`` otherwise).
+        """
+        raise NotImplementedError
+
+    def exp(self, value: Any) -> Any:
+        """``e^value`` (rounding and enclosing tiers; rationals have no exponentials)."""
+        raise ValueError(f"the {self.describe()} tier has no exponential")
+
+    def log(self, value: Any) -> Any:
+        """Natural logarithm."""
+        raise ValueError(f"the {self.describe()} tier has no logarithm")
+
+    def cos(self, value: Any) -> Any:
+        raise ValueError(f"the {self.describe()} tier has no cosine")
+
+    def sin(self, value: Any) -> Any:
+        raise ValueError(f"the {self.describe()} tier has no sine")
+
+    def atan2(self, y: Any, x: Any) -> Any:
+        """The angle of ``(x, y)`` in ``(-pi, pi]``."""
+        raise ValueError(f"the {self.describe()} tier has no arctangent")
+
+    def rank_cutoff(self, sigma_max: Any, shape: tuple[int, ...], tol: Any = None) -> Any:
+        """Singular values above this count toward the rank (module notes: the tolerance policy).
+
+        ``tol`` when the caller gives one, else ``max(shape) * eps * sigma_max``: a matrix that
+        is rank-deficient in exact arithmetic keeps singular values of about that size after
+        rounding.  The exact and ball tiers decide ranks exactly and return 0.
+
+        >>> FLOAT64.rank_cutoff(2.0, (3, 4)) == 4 * 2.0 ** -52 * 2.0
+        True
+        """
+        if tol is not None:
+            return self.scalar(tol)
+        return max(shape) * self.eps * sigma_max
+
+    # --- arrays ----------------------------------------------------------------------------
     @property
     def dtype(self) -> Any:
         return object
@@ -169,10 +358,41 @@ class Float64Tier(Tier):
     """numpy float64; fast, never trusted alone."""
 
     name = "float64"
+    floating = True
+    native = True
 
     @property
     def dtype(self) -> Any:
         return np.float64
+
+    @property
+    def eps(self) -> float:
+        return 2.0 ** -52                      # np.finfo(np.float64).eps
+
+    @property
+    def digits(self) -> float:
+        return 17.0
+
+    def complex(self, real: Any, imag: Any) -> complex:
+        return complex(real, imag)
+
+    def sqrt(self, value: Any, *, nonnegative: bool = False) -> float:
+        return math.sqrt(value)
+
+    def exp(self, value: Any) -> float:
+        return math.exp(value)
+
+    def log(self, value: Any) -> float:
+        return math.log(value)
+
+    def cos(self, value: Any) -> float:
+        return math.cos(value)
+
+    def sin(self, value: Any) -> float:
+        return math.sin(value)
+
+    def atan2(self, y: Any, x: Any) -> float:
+        return math.atan2(y, x)
 
     def scalar(self, value: Any) -> float:
         if isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(value, bool):
@@ -191,10 +411,7 @@ class Float64Tier(Tier):
         return out
 
     def _tol(self, sigma: np.ndarray, shape: tuple[int, int], tol: float | None) -> float:
-        if tol is not None:
-            return tol
-        top = float(sigma[0]) if sigma.size else 0.0
-        return max(shape) * np.finfo(np.float64).eps * top
+        return self.rank_cutoff(float(sigma[0]) if sigma.size else 0.0, shape, tol)
 
     def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
         if matrix.size == 0:
@@ -218,16 +435,73 @@ class MpTier(Tier):
     """mpmath at a chosen number of digits, in a private context."""
 
     name = "mp"
+    floating = True
 
     def __init__(self, dps: int = 50):
         if dps < 5:
             raise ValueError("mp tier needs at least 5 digits")
         self.ctx = mpmath.MPContext()
         self.ctx.dps = int(dps)
-        self.dps = int(dps)
+
+    @classmethod
+    def around(cls, ctx: Any) -> "MpTier":
+        """The mp tier whose arithmetic is the caller's own ``mpmath`` context (shared, not copied).
+
+        For callers that hold a context rather than a tier (the sdqo functions take either).
+        The tier follows the context: change its precision and the tier's changes with it.
+        An mp tier is returned as it is.
+
+        >>> import mpmath
+        >>> ctx = mpmath.MPContext(); ctx.dps = 25
+        >>> MpTier.around(ctx) == mp_tier(25) and MpTier.around(ctx).ctx is ctx
+        True
+        """
+        if isinstance(ctx, MpTier):
+            return ctx
+        if not (hasattr(ctx, "mpf") and hasattr(ctx, "prec")):
+            raise TypeError(f"expected an mpmath context, not {type(ctx).__name__}")
+        tier = cls.__new__(cls)
+        tier.ctx = ctx
+        return tier
+
+    @property
+    def dps(self) -> int:
+        return int(self.ctx.dps)
+
+    def _key(self) -> tuple:
+        return (self.name, int(self.ctx.prec))
 
     def describe(self) -> str:
         return f"mp(dps={self.dps})"
+
+    @property
+    def eps(self) -> Any:
+        return self.ctx.eps
+
+    @property
+    def digits(self) -> float:
+        return float(self.dps)
+
+    def complex(self, real: Any, imag: Any) -> Any:
+        return self.ctx.mpc(real, imag)
+
+    def sqrt(self, value: Any, *, nonnegative: bool = False) -> Any:
+        return self.ctx.sqrt(value)
+
+    def exp(self, value: Any) -> Any:
+        return self.ctx.exp(value)
+
+    def log(self, value: Any) -> Any:
+        return self.ctx.ln(value)
+
+    def cos(self, value: Any) -> Any:
+        return self.ctx.cos(value)
+
+    def sin(self, value: Any) -> Any:
+        return self.ctx.sin(value)
+
+    def atan2(self, y: Any, x: Any) -> Any:
+        return self.ctx.atan2(y, x)
 
     def scalar(self, value: Any) -> Any:
         if _is_mpf(value):
@@ -245,10 +519,7 @@ class MpTier(Tier):
         return u, [s[i] for i in range(s.rows)], v
 
     def _cut(self, sigma: list, shape: tuple[int, int], tol: float | None) -> Any:
-        if tol is not None:
-            return self.ctx.mpf(tol)
-        top = sigma[0] if sigma else self.ctx.mpf(0)
-        return max(shape) * self.ctx.eps * top
+        return self.rank_cutoff(sigma[0] if sigma else self.ctx.mpf(0), shape, tol)
 
     def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
         if matrix.size == 0:
@@ -316,6 +587,22 @@ class ExactTier(Tier):
     name = "exact"
     is_exact = True
     certified = True
+
+    @property
+    def eps(self) -> flint.fmpq:
+        return flint.fmpq(0)
+
+    @property
+    def digits(self) -> float:
+        return math.inf
+
+    def sqrt(self, value: Any, *, nonnegative: bool = False) -> flint.fmpq:
+        """The exact root of a rational square (:func:`rational_sqrt`); ``ValueError`` otherwise."""
+        root = rational_sqrt(to_fraction(value))
+        return flint.fmpq(root.numerator, root.denominator)
+
+    def rank_cutoff(self, sigma_max: Any, shape: tuple[int, ...], tol: Any = None) -> flint.fmpq:
+        return flint.fmpq(0)
 
     def asarray(self, rows: Any) -> np.ndarray:
         source = np.asarray(rows, dtype=object)
@@ -437,14 +724,59 @@ class BallTier(Tier):
 
     name = "ball"
     certified = True
+    encloses = True
 
     def __init__(self, prec: int = 200):
         if prec < 30:
             raise ValueError("ball tier needs at least 30 bits")
         self.prec = int(prec)
 
+    def _key(self) -> tuple:
+        return (self.name, self.prec)
+
     def describe(self) -> str:
         return f"ball(prec={self.prec})"
+
+    @property
+    def eps(self) -> flint.arb:
+        return self.scalar(Fraction(1, 2 ** (self.prec - 1)))
+
+    @property
+    def digits(self) -> float:
+        return float(math.floor(self.prec * math.log10(2)))
+
+    def complex(self, real: Any, imag: Any) -> flint.acb:
+        return flint.acb(real, imag)
+
+    def sqrt(self, value: Any, *, nonnegative: bool = False) -> flint.arb:
+        """An enclosure of the square root; with ``nonnegative=True`` of the root of the ball's
+        nonnegative part (a sum of squares whose ball reaches below 0 still has a finite root)."""
+        with self.context():
+            ball = value if isinstance(value, flint.arb) else self.scalar(value)
+            return ball.nonnegative_part().sqrt() if nonnegative else ball.sqrt()
+
+    def exp(self, value: Any) -> flint.arb:
+        with self.context():
+            return value.exp()
+
+    def log(self, value: Any) -> flint.arb:
+        with self.context():
+            return value.log()
+
+    def cos(self, value: Any) -> flint.arb:
+        with self.context():
+            return value.cos()
+
+    def sin(self, value: Any) -> flint.arb:
+        with self.context():
+            return value.sin()
+
+    def atan2(self, y: Any, x: Any) -> flint.arb:
+        with self.context():
+            return flint.arb.atan2(y, x)
+
+    def rank_cutoff(self, sigma_max: Any, shape: tuple[int, ...], tol: Any = None) -> flint.arb:
+        return self.scalar(0)
 
     @contextlib.contextmanager
     def context(self) -> Iterator[None]:

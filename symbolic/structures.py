@@ -17,9 +17,16 @@ from typing import Any, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
-from dqverify.conventions import CONJUGATION_SIGNS_DQ
+from dqverify.conventions import (
+    CONJUGATION_SIGNS_DQ,
+    N1_PRINTED_SIGNS,
+    N2_OCR_SIGNS,
+    N2_PRINTED_SIGNS,
+    N3_PRINTED_SIGNS,
+)
 
 __all__ = [
+    "H_D_BLOCKS",
     "N1_PRINTED_SIGNS",
     "N2_OCR_SIGNS",
     "N2_PRINTED_SIGNS",
@@ -42,14 +49,11 @@ __all__ = [
     "vec_r",
 ]
 
-#: Block signs of N1 as printed in paper axyb, Theorem 3.5: diag[I, -I, ..., -I] (8 blocks).
-N1_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1, -1)
-#: Block signs of N2 as they appear in the OCR of Theorem 3.5: only seven blocks.
-N2_OCR_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1)
-#: The 8-block reading of N2 used by :func:`printed_N2`.
-N2_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, -1, -1, -1, -1)
-#: Block signs of N3 as printed in paper axyb, Theorem 3.6.
-N3_PRINTED_SIGNS: tuple[int, ...] = (1, -1, -1, -1, 1, -1, -1, -1)
+# The printed sign patterns (N1, N2 as OCR'd and as read, N3) live in dqverify.conventions.
+
+#: The blocks of H_D in paper axyb, Theorem 3.4 (as read): 1 for H1 (the real parts, symmetric
+#: in a Hermitian matrix), 2 for H2 (the i, j, k parts, antisymmetric), in component order.
+H_D_BLOCKS: tuple[int, ...] = (1, 2, 2, 2, 1, 2, 2, 2)
 
 
 def is_zero_matrix(M: Any) -> bool:
@@ -183,8 +187,8 @@ def H_D(n: int) -> ImmutableMatrix:
     >>> is_zero_matrix(X.V_r().psi_c() - H_D(2) * hermitian_hat(X))
     True
     """
-    h1, h2 = H1(n), H2(n)
-    return block_diag(h1, h2, h2, h2, h1, h2, h2, h2)
+    h = {1: H1(n), 2: H2(n)}
+    return block_diag(*(h[b] for b in H_D_BLOCKS))
 
 
 def symmetric_tilde(X: Any) -> ImmutableMatrix:
@@ -216,7 +220,7 @@ def hermitian_hat(X: Any) -> ImmutableMatrix:
     """
     comps = X.components
     parts = [
-        symmetric_tilde(comps[c]) if c in (0, 4) else antisymmetric_tilde(comps[c]) for c in range(8)
+        symmetric_tilde(comps[c]) if H_D_BLOCKS[c] == 1 else antisymmetric_tilde(comps[c]) for c in range(8)
     ]
     return ImmutableMatrix(sympy.Matrix.vstack(*parts))
 

@@ -1,13 +1,17 @@
 """Every tier against the exact tier and against brute force (SymPy's exact pinv)."""
 from __future__ import annotations
 
+import math
+from fractions import Fraction
+
 import numpy as np
 import pytest
 import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dqverify.numeric import EXACT, FLOAT64, DQMatrix, mp_tier, tier_by_name, to_fraction
+from dqverify.numeric import (EXACT, FLOAT64, DQMatrix, MpTier, QMatrix, TierMismatchError, ball_tier, mp_tier,
+                              tier_by_name, to_fraction)
 from tests.strategies import dq_matrices, small_ints
 from tests.tiers_support import TIER_IDS, TIERS, assert_matches_exact
 
@@ -173,3 +177,100 @@ def test_ball_min_norm_solve_encloses_the_exact_solution_to_50_digits():
     for ball, value in zip(balls.flat, exact.flat):
         assert tier.contains(ball, value)
         assert to_fraction(ball.rad()) <= abs(to_fraction(value)) * to_fraction("1e-50") or value == 0
+
+
+# --- a tier owns its numbers (issue #14): tiers are values, and never mix silently ---------------
+
+def test_tiers_compare_by_value():
+    """Each mp tier owns a private context, yet two tiers that compute alike are equal and hash alike."""
+    assert mp_tier(40) == mp_tier(40) and hash(mp_tier(40)) == hash(mp_tier(40))
+    assert mp_tier(40) != mp_tier(60)
+    assert ball_tier(200) == ball_tier(200) and ball_tier(200) != ball_tier(201)
+    assert FLOAT64 != EXACT and FLOAT64 != mp_tier(16) and EXACT != ball_tier(200)
+    assert tier_by_name("mp", dps=30) == mp_tier(30) and tier_by_name("exact") == EXACT
+    assert len({FLOAT64, EXACT, mp_tier(40), mp_tier(40), mp_tier(41), ball_tier(200)}) == 5
+    assert FLOAT64 != "float64"                       # a tier is not its name
+
+
+def test_mp_tier_around_a_context_is_that_context():
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = 33
+    tier = MpTier.around(ctx)
+    assert tier.ctx is ctx and tier == mp_tier(33) and tier.describe() == "mp(dps=33)"
+    assert MpTier.around(tier) is tier
+    with pytest.raises(TypeError, match="mpmath context"):
+        MpTier.around(3)
+
+
+@pytest.mark.parametrize("tier, eps", [(FLOAT64, Fraction(1, 2 ** 52)), (mp_tier(40), Fraction(1, 2 ** 135)),
+                                       (EXACT, 0), (ball_tier(200), Fraction(1, 2 ** 199))], ids=TIER_IDS)
+def test_eps_is_the_gap_after_one(tier, eps):
+    """``eps`` is machine epsilon in every tier, ``2**(1 - bits)`` (mp(40) carries 136 bits; exact: 0);
+    in the rounding tiers 1 + eps is the next number after 1 and 1 + eps/2 rounds back to 1."""
+    assert to_fraction(tier.eps) == eps
+    if tier.floating:
+        with tier.context():
+            one = tier.scalar(1)
+            assert one + tier.eps != one and one + tier.eps / 2 == one
+
+
+def test_digits_and_rank_cutoff_per_tier():
+    assert (FLOAT64.digits, mp_tier(40).digits, EXACT.digits, ball_tier(200).digits) == (17.0, 40.0, math.inf, 60.0)
+    assert FLOAT64.rank_cutoff(3.0, (4, 6)) == 6 * 2.0 ** -52 * 3.0
+    assert FLOAT64.rank_cutoff(3.0, (4, 6), tol=0.25) == 0.25
+    mp = mp_tier(30)
+    assert mp.rank_cutoff(mp.scalar(2), (5, 2)) == 5 * mp.ctx.eps * 2
+    assert EXACT.rank_cutoff(EXACT.scalar(7), (3, 3)) == 0 and ball_tier(100).rank_cutoff(1, (3, 3)) == 0
+
+
+@pytest.mark.parametrize("tier", TIERS, ids=TIER_IDS)
+def test_sqrt_per_tier(tier):
+    root = tier.sqrt(tier.scalar(Fraction(9, 4)))
+    assert_matches_exact(tier, np.array([root], dtype=object), np.array([Fraction(3, 2)], dtype=object))
+    if tier.is_exact:
+        with pytest.raises(ValueError, match="not the square of a rational"):
+            tier.sqrt(tier.scalar(2))
+
+
+def test_capability_flags():
+    """The flags say what a tier can do; exactly one kind of arithmetic each."""
+    mp, ball = mp_tier(30), ball_tier(100)
+    assert (FLOAT64.floating, FLOAT64.native, FLOAT64.encloses, FLOAT64.certified) == (True, True, False, False)
+    assert (mp.floating, mp.native, mp.encloses, mp.certified) == (True, False, False, False)
+    assert (EXACT.floating, EXACT.is_exact, EXACT.certified, EXACT.encloses) == (False, True, True, False)
+    assert (ball.floating, ball.encloses, ball.certified, ball.is_exact) == (False, True, True, False)
+
+
+def _pair(tier_a, tier_b, cls=DQMatrix):
+    rng = np.random.default_rng(14)
+    X = cls.random_integer(2, 2, rng)
+    return X.to_tier(tier_a), X.to_tier(tier_b)
+
+
+@pytest.mark.parametrize("operation", ["+", "-", "@", "==", "from_parts", "block", "axyb"])
+def test_mixing_precisions_raises_a_clear_error(operation):
+    """mp(40) with mp(60) used to compute silently in mp(40); now it names both tiers."""
+    from dqverify.numeric.axyb import solve_axyb
+
+    a, b = _pair(mp_tier(40), mp_tier(60))
+    act = {"+": lambda: a + b, "-": lambda: a - b, "@": lambda: a @ b, "==": lambda: a == b,
+           "from_parts": lambda: DQMatrix.from_parts(a.standard, b.dual),
+           "block": lambda: DQMatrix.block([[a, b]]),
+           "axyb": lambda: solve_axyb(a, b, a)}[operation]
+    with pytest.raises(TierMismatchError, match=r"mp\(dps=40\) and mp\(dps=60\).*\.to_tier\(") as info:
+        act()
+    assert isinstance(info.value, ValueError)
+    assert {info.value.left, info.value.right} == {mp_tier(40), mp_tier(60)}
+
+
+def test_mixing_kinds_raises_and_equal_tiers_combine():
+    a, b = _pair(FLOAT64, EXACT, QMatrix)
+    for act in (lambda: a + b, lambda: a @ b, lambda: a == b):
+        with pytest.raises(TierMismatchError, match="float64 and exact"):
+            act()
+    assert a.exactly_equals(b)                        # the cross-tier comparison, on rational values
+    x, y = _pair(mp_tier(40), mp_tier(40))            # two contexts, one tier: they combine
+    assert (x + y).tier == mp_tier(40) and x == y and (x @ y).tier == mp_tier(40)
+    assert (x == "not a matrix") is False
