@@ -26,11 +26,13 @@ from dqverify.proofs.runner import (
 from .baseline import compare, load_baseline
 from .claims import current_registry, select_claims
 from .errors import UsageError
-from .files import read_json, write_atomic
+from .files import check_output_file, read_json, refuse_overwrite, write_all_atomic
 
 __all__ = ["EPILOG", "add_parser", "run"]
 
 EXIT_OK, EXIT_DIFFERS = 0, 1
+#: The largest --timeout (the event loop's poll takes at most 2**31 ms).
+MAX_TIMEOUT = 1e6
 
 EPILOG = """\
 verdicts:
@@ -51,12 +53,12 @@ exit codes: 0 all verdicts as expected, 1 a verdict differs, 2 usage or input er
   with --claim ID --replay FILE: 0 the stored counterexample reproduces (the check still
     fails on it), 1 it no longer fails, 2 FILE is unreadable or holds no counterexample
     of ID.  FILE is a results file, one claim record from it, or a bare counterexample.
-  Ctrl-C: 130, and nothing is written.
+  Ctrl-C: 130, SIGTERM: 143; the forked children are killed and nothing is written.
 
 time budget: --timeout SECONDS (default 300) per claim.  Each claim's checks run in a
   forked child process; a claim that overruns is killed and becomes INCONCLUSIVE
   ("exceeded the N s budget") and the run goes on.  --timeout 0 runs in-process with no
-  budget.
+  budget; at most 1e6 s.  A --replay gets the same budget.
 
 examples:
   dqverify list --paper axyb
@@ -76,6 +78,9 @@ def _seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(f"invalid number of seconds: {text!r}") from None
     if not value >= 0 or value == float("inf"):
         raise argparse.ArgumentTypeError(f"the budget must be 0 (none) or a positive number of seconds, not {text!r}")
+    if value > MAX_TIMEOUT:
+        raise argparse.ArgumentTypeError(f"the budget {text!r} is more than the {MAX_TIMEOUT:g} s allowed; "
+                                         f"use 0 for no budget")
     return value
 
 
@@ -126,9 +131,9 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs is not None and args.jobs > 1 and not args.timeout:
         raise UsageError(f"--jobs {args.jobs} runs claims in forked children, which --timeout 0 turns off; "
                          f"drop --timeout 0 (a budget of 0 runs everything in this process, one claim at a time)")
-    for target in (args.json, args.junit):
-        if target is not None and not (target.parent if str(target.parent) else Path(".")).is_dir():
-            raise UsageError(f"cannot write {target}: directory {target.parent} does not exist")
+    refuse_overwrite([("--output", args.json), ("--junit", args.junit)], [("--baseline", args.baseline)])
+    for target in (args.json, args.junit):       # before the run, so that no result is lost
+        check_output_file(target)
     baseline = None
     if args.baseline is not None:
         baseline = load_baseline(args.baseline)      # read first: a bad baseline fails before the run
@@ -172,10 +177,12 @@ def run(args: argparse.Namespace) -> int:
 
     options = {"paper": args.paper, "claim": args.claim, "mutants": bool(args.mutants)}
     document = results_document(run, options, mutants, mutation)
+    outputs = {}                     # both are written, then both renamed: never one new beside one old
     if args.json is not None:
-        write_atomic(args.json, json.dumps(document, indent=1, sort_keys=True) + "\n")
+        outputs[args.json] = json.dumps(document, indent=1, sort_keys=True) + "\n"
     if args.junit is not None:
-        write_atomic(args.junit, junit_xml(document))
+        outputs[args.junit] = junit_xml(document)
+    write_all_atomic(outputs)
 
     table = Table(title=f"dqverify check: {len(run.outcomes)} claims, seed {run.seed}"
                         f"{', quick' if run.quick else ''}, {run.seconds:.1f}s")
@@ -263,5 +270,62 @@ def _replay(args: argparse.Namespace) -> int:
     except UnknownClaim as error:
         raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
     document = read_json(args.replay, "replay file")
-    return replay_claim(claim, document, args.replay, args.seed, args.quick, sys.stdout)
+    return _replay_within_budget(claim, document, args, args.timeout)
+
+
+def _replay_within_budget(claim, document, args: argparse.Namespace, timeout: float) -> int:
+    """Replay in a forked child killed after ``timeout`` seconds (the claim's budget, ``--timeout``):
+    an edited counterexample (larger sizes) cannot run unbounded.  ``--timeout 0`` or no fork:
+    in this process, without a budget."""
+    from dqverify.errors import InputError
+    from dqverify.proofs.runner import fork_available
+
+    if not timeout or not fork_available():
+        return replay_claim(claim, document, args.replay, args.seed, args.quick, sys.stdout)
+    import io
+    import multiprocessing
+    import os
+    import signal
+
+    fork = multiprocessing.get_context("fork")
+    receive, send = fork.Pipe(duplex=False)
+
+    def child() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)     # the parent handles Ctrl-C and kills us
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        out = io.StringIO()
+        try:
+            code = replay_claim(claim, document, args.replay, args.seed, args.quick, out)
+            send.send(("exit", code, out.getvalue()))
+        except InputError as error:
+            send.send(("input", str(error), out.getvalue()))
+        except BaseException as error:                   # reported as one line by the parent
+            send.send(("error", f"{type(error).__name__}: {str(error)[:200]}", out.getvalue()))
+
+    process = fork.Process(target=child, daemon=True)
+    process.start()
+    send.close()
+    try:
+        if not receive.poll(timeout):
+            raise UsageError(f"the replay of {claim.id} exceeded the {timeout:g} s budget (--timeout); "
+                             f"the counterexample may be larger than the claim's checks allow")
+        try:
+            kind, value, text = receive.recv()
+        except EOFError:
+            raise UsageError(f"the replay of {claim.id} ended without a result (exit code "
+                             f"{process.exitcode if process.exitcode is not None else 'unknown'})") from None
+    finally:
+        if process.is_alive():
+            try:
+                os.kill(process.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+        process.join()
+        receive.close()
+    sys.stdout.write(text)
+    if kind == "exit":
+        return value
+    if kind == "input":
+        raise UsageError(value)
+    raise UsageError(f"cannot replay the counterexample of {claim.id}: {value}")
 

@@ -25,9 +25,15 @@ def select_claims(args: argparse.Namespace):
             raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
         if args.paper:
             claims = [c for c in claims if c.paper == args.paper]
+            if not claims:
+                raise UsageError(f"no claim is selected: {', '.join(args.claim)} "
+                                 f"{'is' if len(args.claim) == 1 else 'are'} not in paper {args.paper}; "
+                                 f"drop --paper or pick claims of {args.paper} (`dqverify list --paper {args.paper}`)")
     elif args.paper:
         claims = registry.for_paper(args.paper)
     else:
         claims = list(registry.claims)
+    if not claims:
+        raise UsageError("no claim is selected; `dqverify list` shows the ids")
     return registry, claims
 

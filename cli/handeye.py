@@ -16,7 +16,9 @@ Input formats (``../shared/handeye-data``; decided from the file content):
 
 Output: X (and Y) as 4 x 4 matrices and the residuals on stdout (``--format text``, default) or the
 JSON document (``--format json``); ``--output FILE`` writes the JSON (schema
-``dqverify.handeye/1``) through a temporary file and ``os.replace``.
+``dqverify.handeye/1``) through a temporary file and ``os.replace``.  ``--method`` (refined |
+paper) and ``--robust`` choose the solver (:func:`dqverify.numeric.handeye.calibrate_handeye`); its
+warnings (with numbers) go to stderr, one ``warning:`` line each, and into the JSON.
 """
 from __future__ import annotations
 
@@ -27,16 +29,17 @@ from pathlib import Path
 from typing import Any
 
 from dqverify.numeric.handeye import (
+    DEFAULT_METHOD,
+    METHODS,
     DegenerateMotionError,
+    calibrate_handeye,
     invert,
     rotation_angle_deg,
-    solve_handeye_axxb,
-    solve_handeye_axyb,
 )
 from dqverify.schemas import HANDEYE_SCHEMA
 
 from .errors import UsageError
-from .files import write_atomic  # one atomic writer for every command
+from .files import check_output_file, read_input, refuse_overwrite, write_atomic  # one atomic writer
 
 __all__ = ["add_parser", "run", "SCHEMA"]
 
@@ -47,8 +50,13 @@ conventions: X of axxb is camera -> gripper (OpenCV cam2gripper) with A_ij = H_j
 B_ij = E_j E_i^-1 (H gripper->base, E target->camera); axyb solves A_i X = Y B_i with
 A_i = target->camera, B_i = base->gripper, X = base->world(target), Y = gripper->camera.
 
+methods: refined (default) = the paper's two-stage solution refined by nonlinear least squares of
+the metric residual on SE(3); paper = the two-stage method alone. Warnings (degenerate motion,
+screw-congruence failures, units, frame convention, conditioning) go to stderr and the JSON.
+
 examples:
   dqverify handeye --robot poses.json --camera poses.json
+  dqverify handeye --robot poses.json --camera poses.json --robust --method paper
   dqverify handeye --robot robot_cali.txt --camera cali.txt --model axyb --output he.json
   dqverify handeye --robot hand.csv --camera eye.csv --time-offset auto
 """
@@ -59,8 +67,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "handeye",
         help="hand-eye calibration AX = XB or AX = YB by unit dual quaternions (paper sdqo, Section 5)",
-        description="Two-stage dual quaternion hand-eye calibration (paper sdqo (26)-(29), Theorem 4.1): "
-                    "rotation by a symmetric eigenproblem, then translation by linear least squares.",
+        description="Dual quaternion hand-eye calibration (paper sdqo (26)-(29), Theorem 4.1): rotation by a "
+                    "symmetric eigenproblem, translation by linear least squares (--method paper), then by default "
+                    "refined by nonlinear least squares on SE(3); with diagnostics, warnings and the uncertainty.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_EPILOG,
     )
@@ -77,19 +86,23 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="CSV streams only: hand(t_camera + offset); auto estimates it (default)")
     p.add_argument("--stride", type=int, default=None, metavar="N",
                    help="CSV streams only: camera frames between the poses of a motion pair (default 15)")
+    p.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
+                   help="refined (default: two-stage, then nonlinear least squares on SE(3)) or paper "
+                        "(the paper's two-stage method alone)")
+    p.add_argument("--robust", action="store_true",
+                   help="reject outlier poses first (consensus on the screw-congruence test) and list them")
     return p
 
 
 def _detect(path: Path) -> tuple[str, str]:
     """(kind, text) with kind in json | matrices | cali | csv."""
+    if path.is_dir():
+        raise UsageError(f"cannot read {path}: it is a directory; pass the pose file itself")
+    raw = read_input(path, "pose file")               # at most 64 MiB
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise UsageError(f"cannot read {path}: no such file") from None
-    except IsADirectoryError:
-        raise UsageError(f"cannot read {path}: it is a directory; pass the pose file itself") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise UsageError(f"cannot read {path}: {getattr(error, 'strerror', None) or error}") from None
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise UsageError(f"cannot read {path}: it is not UTF-8 text") from None
     head = text.lstrip()
     if not head:
         raise UsageError(f"{path}: empty file")
@@ -114,22 +127,24 @@ def _load(args) -> tuple[Any, dict]:
         read_tabb_robot,
     )
 
-    rkind, _ = _detect(args.robot)
-    ckind, _ = _detect(args.camera)
+    same = args.camera == args.robot or (args.robot.exists() and args.camera.exists()
+                                         and args.camera.resolve() == args.robot.resolve())
+    rkind, rtext = _detect(args.robot)                   # each file is read once (FIFOs work)
+    ckind, ctext = (rkind, rtext) if same else _detect(args.camera)
     info = {"robot": {"path": str(args.robot), "format": rkind}, "camera": {"path": str(args.camera), "format": ckind}}
     try:
         if rkind == "json" or ckind == "json":
             if rkind != "json" or ckind != "json":
                 raise UsageError("a poses JSON holds both streams: pass the same poses.json as --robot and --camera")
-            robot = read_opencv_poses(args.robot)
-            camera = robot if args.camera.resolve() == args.robot.resolve() else read_opencv_poses(args.camera)
+            robot = read_opencv_poses(args.robot, rtext)
+            camera = robot if same else read_opencv_poses(args.camera, ctext)
             ps = PoseSet(args.robot.name, robot.hand, camera.eye, "as in the file", robot.truth)
             info["robot"]["format"] = info["camera"]["format"] = "opencv-poses-json"
         elif rkind == "csv" or ckind == "csv":
             if rkind != "csv" or ckind != "csv":
                 raise UsageError(f"--robot is {rkind} but --camera is {ckind}: pose streams need two CSV files")
-            t_h, hand = read_pose_csv(args.robot)
-            t_e, eye_w = read_pose_csv(args.camera)
+            t_h, hand = read_pose_csv(args.robot, rtext)
+            t_e, eye_w = read_pose_csv(args.camera, ctext)
             if t_e[-1] < t_h[0] or t_e[0] > t_h[-1]:
                 raise UsageError(f"the time ranges of {args.robot} and {args.camera} do not overlap")
             offset: Any = args.time_offset
@@ -152,8 +167,8 @@ def _load(args) -> tuple[Any, dict]:
             if ckind != "cali":
                 raise UsageError(f"{args.camera}: not a camera pose file (expected N and N 'imageK.png K R t dist' lines, "
                                  f"a CSV or poses.json)")
-            B = read_tabb_robot(args.robot)
-            A = read_tabb_camera(args.camera)
+            B = read_tabb_robot(args.robot, rtext)
+            A = read_tabb_camera(args.camera, ctext)
             if len(A) != len(B):
                 raise UsageError(f"mismatched pose counts: {len(B)} robot poses in {args.robot} but {len(A)} camera "
                                  f"poses in {args.camera}")
@@ -174,17 +189,43 @@ def _matrix_text(name: str, M) -> str:
     return f"{name} =\n{rows}"
 
 
+def _summary_lines(result, unit: str) -> list:
+    """Refinement, robust rejections and the 95% uncertainty, one line each."""
+    lines = []
+    ref = result.refinement
+    if ref:
+        change = f"moved X by {ref.get('rotation_change_deg', 0.0):.3g} deg, {ref.get('translation_change', 0.0):.3g}"
+        if "rotation_change_Y_deg" in ref:
+            change += f"; Y by {ref['rotation_change_Y_deg']:.3g} deg, {ref['translation_change_Y']:.3g}"
+        lines.append(f"refinement ({ref.get('status')}): {change} ({unit}) from the two-stage solution")
+    if result.robust is not None:
+        rejected = result.robust.get("rejected_poses") or []
+        lines.append(f"robust: rejected poses {rejected if rejected else 'none'}"
+                     + (f", motions {result.robust['rejected_motions']}" if result.robust.get("rejected_motions")
+                        and not rejected else ""))
+    unc = result.uncertainty
+    if unc and unc.get("available"):
+        for name in ("X", "Y"):
+            if name in unc:
+                u = unc[name]
+                lines.append(f"95% uncertainty of {name}: rotation within {u['rotation_bound_deg']:.3g} deg, "
+                             f"translation within {u['translation_bound']:.3g} ({unit}) "
+                             f"({unc['clusters']}-pose jackknife)")
+    elif unc:
+        lines.append(f"uncertainty: not available ({unc.get('reason')})")
+    return lines
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``dqverify handeye`` with parsed ``args``; 0 on success, :class:`UsageError` on bad input."""
 
+    refuse_overwrite([("--output", args.output)], [("--robot", args.robot), ("--camera", args.camera)])
+    check_output_file(args.output)                     # before anything is read or solved
     ps, info = _load(args)
     try:
-        if args.model == "axxb":
-            A, B = ps.motions()
-            result = solve_handeye_axxb(A, B)
-        else:
-            A, B = ps.axyb()
-            result = solve_handeye_axyb(A, B)
+        result = calibrate_handeye(ps.hand, ps.eye, model=args.model, pairs=ps.pairs,
+                                   method=getattr(args, "method", DEFAULT_METHOD),
+                                   robust=getattr(args, "robust", False))
     except DegenerateMotionError as error:
         raise UsageError(str(error)) from None
     except ValueError as error:
@@ -198,6 +239,8 @@ def run(args: argparse.Namespace) -> int:
     doc = {
         "schema": SCHEMA,
         "model": args.model,
+        "method": result.method,
+        "robust": bool(getattr(args, "robust", False)),
         "inputs": info,
         "conventions": {**meanings, "H": "gripper -> base", "E": "target -> camera",
                         "dual_quaternion": "q + (eps/2) t q, R v = q v q*, components st.1..I.k",
@@ -214,6 +257,9 @@ def run(args: argparse.Namespace) -> int:
         doc["known_answer"] = {"X": T.tolist(),
                                "rotation_error_deg": rotation_angle_deg(result.X[:3, :3].T @ T[:3, :3]),
                                "translation_error": float(np.linalg.norm(result.X[:3, 3] - T[:3, 3]))}
+    for warning in result.warnings:                    # with numbers, naming the cause
+        print(f"warning: {warning}", file=sys.stderr)
+    sys.stderr.flush()
     text = json.dumps(doc, indent=1)
     if args.output is not None:
 
@@ -221,7 +267,8 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "json":
         print(text)
     else:
-        out = [f"dqverify handeye ({args.model}, float64): {len(ps.hand)} poses, {result.n} equations"]
+        out = [f"dqverify handeye ({args.model}, method {result.method}, float64): {len(ps.hand)} poses, "
+               f"{result.n} equations"]
         out.append(_matrix_text(f"X ({meanings['X']})", result.X))
         if result.Y is not None:
             out.append(_matrix_text(f"Y ({meanings['Y']})", result.Y))
@@ -230,6 +277,7 @@ def run(args: argparse.Namespace) -> int:
         out.append(f"translation residual: RMS {result.translation_rms:.6g}, max "
                    f"{result.translation_residuals.max():.6g} ({ps.unit})")
         out.append(f"stage-1 eigenvalue gap: {result.eigen_gap:.6g}")
+        out.extend(_summary_lines(result, ps.unit))
         for note in info.get("alignment", {}).get("notes", []):
             out.append(f"alignment: {note}")
         if "known_answer" in doc:

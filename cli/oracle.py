@@ -2,8 +2,10 @@
 
 * ``export DIR [--families F ...] [--seed N]`` writes one JSON file per vector (with the same data
   as ``.mat`` and ``.npz``) under ``DIR/vectors/``, the JSON Schema of a vector, a README and a
-  ``MANIFEST.json`` with the SHA-256 of every file.  Every file is written atomically; DIR must be
-  empty, absent or an earlier dqverify corpus (otherwise exit 2).
+  ``MANIFEST.json`` with the SHA-256 of every file.  Everything is computed first, then all files
+  are written to temporaries and renamed together; DIR must be empty, absent or an earlier
+  dqverify corpus (otherwise exit 2).  Stale files of an earlier corpus are deleted only inside
+  the corpus, by names dqverify writes, and only when unchanged (:func:`_stale_files`).
 * ``verify DIR CANDIDATE`` grades another implementation's answers (a directory of ``<id>.json``
   or ``<id>.mat`` files, directly in CANDIDATE or in ``CANDIDATE/vectors/``) against each
   vector's tolerance: exit 0 when every vector passes, 1 when any fails, 2 on unreadable input.
@@ -18,6 +20,8 @@ import argparse
 import hashlib
 import io
 import json
+import os
+import re
 import sys
 from pathlib import Path
 from typing import Any, Sequence, TextIO
@@ -43,20 +47,25 @@ from dqverify.numeric.oracle import (
 from dqverify.schemas import CANDIDATE_SCHEMA
 
 from .errors import UsageError
-from .files import write_bytes_atomic, write_text_atomic
+from .files import (
+    check_output_dir,
+    parse_json_text,
+    read_input,
+    read_json,
+    refuse_overwrite,
+    write_all_atomic,
+)
 
 __all__ = ["add_parser", "run", "export_corpus", "load_corpus", "solve_corpus",
            "verify_candidate", "SCHEMA_FILE", "CANDIDATE_SCHEMA"]
 
 SCHEMA_FILE = "dqverify.vectors-1.schema.json"
 EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
+#: Seeds are 64-bit unsigned integers (numpy's SeedSequence takes non-negative integers).
+MAX_SEED = 2 ** 64 - 1
 
 
 # --- files -------------------------------------------------------------------------------------------
-def _write_text(path: Path, text: str) -> None:
-    write_text_atomic(path, text)
-
-
 def _dumps(document: Any) -> str:
     return json.dumps(document, indent=1, sort_keys=False) + "\n"
 
@@ -78,7 +87,13 @@ def _mat_bytes(vector: dict) -> bytes:
             variables[f"{name}_decimal"] = _cells(_canonical_decimals(value), str_of=str)
     buffer = io.BytesIO()
     scipy.io.savemat(buffer, variables, do_compression=True, oned_as="row")
-    return buffer.getvalue()
+    data = bytearray(buffer.getvalue())
+    # the 116-byte text header carries the creation time: a fixed text keeps exports byte-reproducible
+    data[:116] = _MAT_HEADER
+    return bytes(data)
+
+
+_MAT_HEADER = b"MATLAB 5.0 MAT-file, written by dqverify oracle export (dqverify.vectors/1)".ljust(116, b" ")
 
 
 def _frac(f) -> str:
@@ -126,13 +141,14 @@ def _existing_corpus(directory: Path) -> dict | None:
     if not directory.is_dir():
         raise UsageError(f"{directory} exists and is not a directory")
     entries = [p for p in directory.iterdir()]
-    if not entries:
-        return None
+    if not entries or (len(entries) == 1 and entries[0].name == "vectors" and entries[0].is_dir()
+                       and not entries[0].is_symlink() and not any(entries[0].iterdir())):
+        return None                    # empty, or what an export interrupted before its first file leaves
     manifest = directory / "MANIFEST.json"
     try:
-        document = json.loads(manifest.read_text(encoding="utf-8"))
-        schema = document.get("schema", "")
-    except (OSError, ValueError, AttributeError):
+        document = read_json(manifest, "manifest")
+        schema = document.get("schema", "") if isinstance(document, dict) else ""
+    except UsageError:
         document, schema = None, ""
     if not (isinstance(schema, str) and schema.startswith("dqverify.vectors/")):
         raise UsageError(f"{directory} is not empty and holds no dqverify.vectors corpus (no dqverify MANIFEST.json); "
@@ -140,43 +156,87 @@ def _existing_corpus(directory: Path) -> dict | None:
     return document
 
 
+_STALE_NAME = re.compile(r"vectors/[a-z0-9][a-z0-9-]*\.(?:json|mat|npz)")
+
+
+def _inside(path: Path, root: Path) -> bool:
+    """``path`` (symlinks resolved) lies inside ``root`` (resolved)."""
+    real, base = Path(os.path.realpath(path)), Path(os.path.realpath(root))
+    return real != base and base in real.parents
+
+
+def _stale_files(directory: Path, old: dict | None, written: Sequence[str]) -> list[Path]:
+    """Files of the older corpus to delete: only names dqverify itself writes (``vectors/<id>.json|mat|npz``,
+    the schema, the README), relative, inside the corpus after resolving symlinks, not symlinks
+    themselves, and whose content still has the SHA-256 the old manifest lists (a file someone
+    changed or put there is theirs, and stays)."""
+    if not old or not isinstance(old.get("files"), list):
+        return []
+    stale = []
+    for entry in old["files"]:
+        name = entry.get("path") if isinstance(entry, dict) else None
+        digest = entry.get("sha256") if isinstance(entry, dict) else None
+        if not isinstance(name, str) or not isinstance(digest, str) or name in written:
+            continue
+        if not (_STALE_NAME.fullmatch(name) or name in (SCHEMA_FILE, "README.md")):
+            continue
+        path = directory / name
+        try:
+            if path.is_symlink() or not path.is_file() or not _inside(path, directory):
+                continue
+            if _sha256(path) != digest:
+                continue
+        except OSError:
+            continue
+        stale.append(path)
+    return stale
+
+
 def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: int = 0) -> dict:
-    """Write the corpus to ``directory``; return the manifest."""
+    """Write the corpus to ``directory``; return the manifest.
+
+    Everything is computed first; then every file is written to a temporary and all are renamed
+    together, so a failure or Ctrl-C leaves an existing corpus as it was (or a new directory with
+    no corpus files).  Stale files of an older corpus are deleted only as :func:`_stale_files` allows."""
 
     directory = Path(directory)
-    families = list(families or FAMILIES)
+    families = list(dict.fromkeys(families or FAMILIES))
     unknown = [f for f in families if f not in FAMILIES]
     if unknown:
         raise UsageError(f"unknown famil{'y' if len(unknown) == 1 else 'ies'} {', '.join(unknown)}; "
                          f"choose from {', '.join(FAMILIES)}")
+    if not 0 <= int(seed) <= MAX_SEED:
+        raise UsageError(f"--seed must be a whole number from 0 to 2**64 - 1; got {seed}")
     old = _existing_corpus(directory)
-    try:
-        (directory / "vectors").mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise UsageError(f"cannot create {directory}: {error.strerror}") from None
+    check_output_dir(directory)
+    vectors_dir = directory / "vectors"
+    if vectors_dir.is_symlink() or (vectors_dir.exists() and not _inside(vectors_dir, directory)):
+        raise UsageError(f"{vectors_dir} is a symbolic link; refusing to write through it")
     vectors = [v for family in families for v in build_family(family, seed)]
-    written: list[str] = []
+    contents: dict[str, bytes] = {}
     for vector in vectors:
         base = f"vectors/{vector['id']}"
-        _write_text(directory / f"{base}.json", _dumps(vector))
-        write_bytes_atomic(directory / f"{base}.mat", _mat_bytes(vector))
-        write_bytes_atomic(directory / f"{base}.npz", _npz_bytes(vector))
-        written += [f"{base}.json", f"{base}.mat", f"{base}.npz"]
-    _write_text(directory / SCHEMA_FILE, json.dumps(VECTOR_SCHEMA, indent=1) + "\n")
-    _write_text(directory / "README.md", corpus_readme(vectors, seed))
-    written += [SCHEMA_FILE, "README.md"]
-    if old and isinstance(old.get("files"), list):                   # drop stale files of the older corpus
-        for entry in old["files"]:
-            name = entry.get("path") if isinstance(entry, dict) else None
-            if isinstance(name, str) and name not in written and ".." not in Path(name).parts:
-                try:
-                    (directory / name).unlink()
-                except OSError:
-                    pass
+        contents[f"{base}.json"] = _dumps(vector).encode("utf-8")
+        contents[f"{base}.mat"] = _mat_bytes(vector)
+        contents[f"{base}.npz"] = _npz_bytes(vector)
+    contents[SCHEMA_FILE] = (json.dumps(VECTOR_SCHEMA, indent=1) + "\n").encode("utf-8")
+    contents["README.md"] = corpus_readme(vectors, seed).encode("utf-8")
+    written = list(contents)
     manifest = {"schema": SCHEMA_ID, "kind": "manifest", "generator": "dqverify oracle export", "seed": int(seed),
                 "families": families, "vectors": [v["id"] for v in vectors],
-                "files": [{"path": name, "sha256": _sha256(directory / name)} for name in written]}
-    _write_text(directory / "MANIFEST.json", _dumps(manifest))
+                "files": [{"path": name, "sha256": hashlib.sha256(data).hexdigest()} for name, data in contents.items()]}
+    stale = _stale_files(directory, old, written)
+    contents["MANIFEST.json"] = _dumps(manifest).encode("utf-8")
+    try:
+        vectors_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {vectors_dir}: {error.strerror}") from None
+    write_all_atomic({directory / name: data for name, data in contents.items()})
+    for path in stale:                                       # drop stale files of the older corpus
+        try:
+            path.unlink()
+        except OSError:
+            pass
     return manifest
 
 
@@ -251,12 +311,9 @@ def load_corpus(directory: Path, check_hashes: bool = True) -> tuple[dict, list[
     directory = Path(directory)
     if not directory.is_dir():
         raise UsageError(f"corpus directory {directory} does not exist")
-    try:
-        manifest = json.loads((directory / "MANIFEST.json").read_text(encoding="utf-8"))
-    except OSError:
-        raise UsageError(f"{directory} has no readable MANIFEST.json; is it a dqverify corpus?") from None
-    except ValueError as error:
-        raise UsageError(f"{directory / 'MANIFEST.json'} is not valid JSON: {error}") from None
+    if not (directory / "MANIFEST.json").is_file():
+        raise UsageError(f"{directory} has no readable MANIFEST.json; is it a dqverify corpus?")
+    manifest = read_json(directory / "MANIFEST.json", "manifest")
     if not isinstance(manifest, dict) or manifest.get("schema") != SCHEMA_ID:
         raise UsageError(f"{directory / 'MANIFEST.json'} is not a {SCHEMA_ID} manifest")
     files = manifest.get("files")
@@ -267,24 +324,38 @@ def load_corpus(directory: Path, check_hashes: bool = True) -> tuple[dict, list[
         for entry in files:
             try:
                 name, digest = entry["path"], entry["sha256"]
+                if not isinstance(name, str) or not isinstance(digest, str):
+                    raise TypeError
+                if Path(name).is_absolute() or ".." in Path(name).parts or not _inside(directory / name, directory):
+                    raise UsageError(f"{directory / 'MANIFEST.json'} lists {name[:80]!r}, which is outside the corpus")
                 actual = _sha256(directory / name)
             except (TypeError, KeyError):
-                raise UsageError(f"{directory / 'MANIFEST.json'}: malformed file entry {entry!r}") from None
+                raise UsageError(f"{directory / 'MANIFEST.json'}: malformed file entry {str(entry)[:80]}") from None
             except OSError:
-                raise UsageError(f"corpus file {name} listed in MANIFEST.json is missing") from None
+                raise UsageError(f"corpus file {name[:80]} listed in MANIFEST.json is missing") from None
             if actual != digest:
                 raise UsageError(f"corpus file {name} does not match its SHA-256 in MANIFEST.json")
     vectors = []
+    validator = _vector_validator()
     for vid in ids:
+        if not isinstance(vid, str) or not re.fullmatch(r"[a-z0-9][a-z0-9-]*", vid):
+            raise UsageError(f"{directory / 'MANIFEST.json'}: {str(vid)[:80]!r} is not a vector id")
         path = directory / "vectors" / f"{vid}.json"
-        try:
-            vector = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as error:
-            raise UsageError(f"cannot read vector {path}: {error}") from None
+        vector = read_json(path, "vector")
         if not isinstance(vector, dict) or vector.get("schema") != SCHEMA_ID or vector.get("id") != vid:
             raise UsageError(f"{path} is not a {SCHEMA_ID} vector with id {vid}")
+        problem = next(iter(validator.iter_errors(vector)), None)
+        if problem is not None:
+            where = "/".join(str(p) for p in problem.absolute_path) or "(top level)"
+            raise UsageError(f"{path} does not match the vector schema at {where}: {problem.message[:120]}")
         vectors.append(vector)
     return manifest, vectors
+
+
+def _vector_validator():
+    import jsonschema
+
+    return jsonschema.Draft202012Validator(VECTOR_SCHEMA)
 
 
 def _candidate_answers(candidate: Path, vector: dict) -> dict[str, np.ndarray] | None:
@@ -294,10 +365,7 @@ def _candidate_answers(candidate: Path, vector: dict) -> dict[str, np.ndarray] |
     for folder in (candidate / "vectors", candidate):
         json_path, mat_path = folder / f"{vid}.json", folder / f"{vid}.mat"
         if json_path.is_file():
-            try:
-                document = json.loads(json_path.read_text(encoding="utf-8"))
-            except (OSError, ValueError) as error:
-                raise UsageError(f"cannot read candidate {json_path}: {error}") from None
+            document = parse_json_text(read_input(json_path, "candidate"), "candidate", str(json_path))
             outputs = document.get("outputs") if isinstance(document, dict) else None
             if not isinstance(outputs, dict):
                 raise UsageError(f"candidate {json_path} has no 'outputs' object")
@@ -364,13 +432,11 @@ def verify_candidate(directory: Path, candidate: Path, out: TextIO | None = None
 def solve_corpus(directory: Path, out_dir: Path) -> list[str]:
     """Run dqverify's float64 solvers on every vector; write ``OUT/vectors/<id>.json`` candidates."""
 
-    _, vectors = load_corpus(directory)
     out_dir = Path(out_dir)
-    try:
-        (out_dir / "vectors").mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise UsageError(f"cannot create {out_dir}: {error.strerror}") from None
-    written = []
+    refuse_overwrite([("OUT", out_dir)], [("corpus DIR", Path(directory))], directories=True)
+    _, vectors = load_corpus(directory)
+    check_output_dir(out_dir)
+    files: dict[Path, str] = {}                 # all answers first, then every file renamed together
     for vector in vectors:
         answers = float64_answers(vector)
         outputs = {}
@@ -380,10 +446,13 @@ def solve_corpus(directory: Path, out_dir: Path) -> list[str]:
             outputs[name] = int(value) if kind == "int" else value.tolist()
         document = {"schema": CANDIDATE_SCHEMA, "id": vector["id"], "implementation": "dqverify float64 tier",
                     "outputs": outputs}
-        path = out_dir / "vectors" / f"{vector['id']}.json"
-        _write_text(path, json.dumps(document) + "\n")
-        written.append(str(path))
-    return written
+        files[out_dir / "vectors" / f"{vector['id']}.json"] = json.dumps(document) + "\n"
+    try:
+        (out_dir / "vectors").mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {out_dir}: {error.strerror}") from None
+    write_all_atomic(files)
+    return [str(path) for path in files]
 
 
 # --- command line -------------------------------------------------------------------------------------

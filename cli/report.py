@@ -22,7 +22,7 @@ from dqverify.reports import PdfError, render_report, validate_results
 
 from .claims import select_claims
 from .errors import UsageError
-from .files import read_json, write_atomic
+from .files import check_output_dir, read_json, refuse_overwrite, write_all_atomic, write_atomic
 
 __all__ = ["add_parser", "run", "DEFAULT_OUT", "DEFAULT_BENCH"]
 
@@ -96,6 +96,10 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"cannot write the report: {out} exists and is not a directory")
+    names = ["report.html", "report.tex", "report.pdf"] + ([] if args.results is not None else ["results.json"])
+    refuse_overwrite([(f"the report's {name}", out / name) for name in names],
+                     [("--results", args.results), ("--bench", args.bench)])
+    check_output_dir(out)                          # before any check runs or anything is rendered
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -106,16 +110,18 @@ def run(args: argparse.Namespace) -> int:
     else:
         document = _run_checks(args)
         validate_results(document, "the checks' results")
-        write_atomic(out / "results.json", json.dumps(document, indent=1, sort_keys=True) + "\n")
+    results = {} if args.results is not None else \
+        {"results.json": (json.dumps(document, indent=1, sort_keys=True) + "\n").encode("utf-8")}
     try:
-        files = render_report(document, args.formats, bench=_bench(args.bench))
+        files = {**results, **render_report(document, args.formats, bench=_bench(args.bench))}
     except PdfError as error:
-        raise UsageError(str(error)) from None
-    # every file is rendered (and the PDF compiled) before any is renamed into place
-    for name, data in files.items():
-        target = out / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(target, data)
+        if results:                                # the checks' results are kept even so
+            write_atomic(out / "results.json", results["results.json"])
+        raise UsageError(str(error) + (f"; the results are in {out / 'results.json'}" if results else "")) from None
+    # every file is rendered (and the PDF compiled), then all are written and renamed together
+    for name in files:
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+    write_all_atomic({out / name: data for name, data in files.items()})
     for name in ("report.html", "report.tex", "report.pdf"):
         if name in files:
             print(f"wrote {out / name}")

@@ -29,7 +29,7 @@ from typing import Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from .handeye import homogeneous, invert, relative_motions, rotation_angle_deg
+from .handeye import homogeneous, invert, relative_motions, rotation_angle_deg, rotation_angles_deg
 
 __all__ = [
     "PoseSet",
@@ -47,7 +47,48 @@ __all__ = [
     "load_tabb",
     "load_ethz",
     "DATA_ROOT",
+    "check_pose",
+    "ROTATION_TOLERANCE",
+    "MAX_TRANSLATION",
 ]
+
+#: A pose's rotation must be orthonormal with determinant +1 within this (max |R^T R - I| entry and
+#: |det R - 1|); the public data sets are within 1.3e-6.  Anything else is not a rotation, and
+#: projecting it silently onto one would give a wrong calibration.
+ROTATION_TOLERANCE = 1e-4
+#: Translations larger than this (in the file's unit) are refused as corrupt: squares of them
+#: overflow the least-squares stage long before they could be meant.
+MAX_TRANSLATION = 1e9
+
+
+def check_pose(T, where: str) -> np.ndarray:
+    """``T`` as a finite 4 x 4 rigid transform, or :class:`DataFormatError` naming ``where``.
+
+    >>> check_pose(np.diag([1.0, -1.0, 1.0, 1.0]), "pose 3")
+    Traceback (most recent call last):
+    ...
+    dqverify.numeric.handeye_data.DataFormatError: pose 3: the rotation has determinant -1 (a reflection), not +1
+    """
+    T = np.asarray(T, dtype=float)
+    if T.shape != (4, 4):
+        raise DataFormatError(f"{where}: a pose is a 4 x 4 matrix, not shape {list(T.shape)}")
+    if not np.all(np.isfinite(T)):
+        raise DataFormatError(f"{where}: the pose has non-finite entries (nan or inf)")
+    if not np.allclose(T[3], [0, 0, 0, 1], rtol=0, atol=ROTATION_TOLERANCE):
+        raise DataFormatError(f"{where}: the last row is {T[3].tolist()}, not [0, 0, 0, 1]")
+    R, t = T[:3, :3], T[:3, 3]
+    if float(np.max(np.abs(t))) > MAX_TRANSLATION:
+        raise DataFormatError(f"{where}: the translation {float(np.max(np.abs(t))):.3g} is beyond {MAX_TRANSLATION:g} "
+                              f"(in the file's unit)")
+    deviation = float(np.max(np.abs(R.T @ R - np.eye(3))))
+    det = float(np.linalg.det(R))
+    if deviation > ROTATION_TOLERANCE:
+        raise DataFormatError(f"{where}: the rotation is not orthonormal (max |R^T R - I| = {deviation:.3g} > "
+                              f"{ROTATION_TOLERANCE:g})")
+    if abs(det - 1) > ROTATION_TOLERANCE:
+        raise DataFormatError(f"{where}: the rotation has determinant {det:.6g}"
+                              f"{' (a reflection)' if det < 0 else ''}, not +1")
+    return T
 
 def _data_root() -> Path:
     """``$DQVERIFY_HANDEYE_DATA``, else the copy shipped in the checkout (``data/handeye/``),
@@ -99,13 +140,27 @@ def _numbers(text: str, path) -> list[float]:
         raise DataFormatError(f"{path}: not a list of numbers ({error})") from None
 
 
-def read_opencv_poses(path) -> PoseSet:
+def _text(path: Path, text: str | None) -> str:
+    """The file's text: ``text`` when the caller has read it already (read once: FIFOs work)."""
+    if text is not None:
+        return text
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise DataFormatError(f"{path}: cannot read it ({getattr(error, 'strerror', None) or error})") from None
+
+
+def read_opencv_poses(path, text: str | None = None) -> PoseSet:
     """``poses.json`` of opencv-regression-24871: R/t gripper2base and target2cam, exact X."""
     path = Path(path)
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        doc = json.loads(_text(path, text))
     except json.JSONDecodeError as error:
         raise DataFormatError(f"{path}: not JSON ({error.msg} at line {error.lineno})") from None
+    except RecursionError:
+        raise DataFormatError(f"{path}: the JSON is nested too deeply") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise DataFormatError(f"{path}: cannot read it ({getattr(error, 'strerror', None) or error})") from None
     keys = ("R_gripper2base", "t_gripper2base", "R_target2cam", "t_target2cam")
     if not isinstance(doc, dict) or any(k not in doc for k in keys):
         raise DataFormatError(f"{path}: a poses JSON needs keys {', '.join(keys)}")
@@ -118,16 +173,24 @@ def read_opencv_poses(path) -> PoseSet:
         raise DataFormatError(f"{path}: bad pose entries ({error})") from None
     if len(hand) != len(eye):
         raise DataFormatError(f"{path}: {len(hand)} gripper poses but {len(eye)} target poses")
+    for k, T in enumerate(hand):
+        check_pose(T, f"{path}: pose {k} (R_gripper2base[{k}], t_gripper2base[{k}])")
+    for k, T in enumerate(eye):
+        check_pose(T, f"{path}: pose {k} (R_target2cam[{k}], t_target2cam[{k}])")
     truth = {}
     if "T_cam2gripper_true" in doc:
-        truth["cam2gripper"] = np.array(doc["T_cam2gripper_true"], float)
+        try:
+            known = np.array(doc["T_cam2gripper_true"], float)
+        except (ValueError, TypeError):
+            raise DataFormatError(f"{path}: T_cam2gripper_true is not a 4 x 4 matrix of numbers") from None
+        truth["cam2gripper"] = check_pose(known, f"{path}: T_cam2gripper_true")
     return PoseSet("opencv-regression-24871", hand, eye, "m", truth)
 
 
-def read_tabb_robot(path) -> list:
+def read_tabb_robot(path, text: str | None = None) -> list:
     """``robot_cali.txt``: N, then N row-major 4 x 4 matrices B_i = base -> gripper (mm)."""
     path = Path(path)
-    values = _numbers(path.read_text(encoding="utf-8"), path)
+    values = _numbers(_text(path, text), path)
     if not values or values[0] != int(values[0]) or values[0] < 1:
         raise DataFormatError(f"{path}: the first number must be the pose count N")
     n = int(values[0])
@@ -135,15 +198,16 @@ def read_tabb_robot(path) -> list:
         raise DataFormatError(f"{path}: N = {n} needs {16 * n} matrix entries; found {len(values) - 1}")
     mats = np.array(values[1:]).reshape(n, 4, 4)
     for k, T in enumerate(mats):
-        if not np.allclose(T[3], [0, 0, 0, 1]):
+        if np.all(np.isfinite(T)) and not np.allclose(T[3], [0, 0, 0, 1]):
             raise DataFormatError(f"{path}: matrix {k} is not homogeneous (last row {T[3].tolist()})")
+        check_pose(T, f"{path}: matrix {k}")
     return list(mats)
 
 
-def read_tabb_camera(path) -> list:
+def read_tabb_camera(path, text: str | None = None) -> list:
     """``cali.txt``: N, then per image ``name K(9) R(9) t(3) dist(8)``; [R|t] = world -> camera (mm)."""
     path = Path(path)
-    lines = [ln.split() for ln in path.read_text(encoding="utf-8").splitlines() if ln.strip()]
+    lines = [ln.split() for ln in _text(path, text).splitlines() if ln.strip()]
     if not lines or len(lines[0]) != 1 or not lines[0][0].isdigit():
         raise DataFormatError(f"{path}: the first line must be the image count N")
     n = int(lines[0][0])
@@ -156,6 +220,9 @@ def read_tabb_camera(path) -> list:
         nums = _numbers(" ".join(parts[1:]), path)
         R = np.array(nums[9:18]).reshape(3, 3)
         t = np.array(nums[18:21])
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R, t
+        check_pose(T, f"{path}: image line {k + 1} ({parts[0][:40]})")
         poses.append(homogeneous(R, t))
     return poses
 
@@ -178,15 +245,23 @@ def read_tabb_published(path) -> dict:
     return out
 
 
-def read_pose_csv(path) -> tuple[np.ndarray, list]:
+def read_pose_csv(path, text: str | None = None) -> tuple[np.ndarray, list]:
     """ETH CSV ``t, x, y, z, q_x, q_y, q_z, q_w`` (no header): times and local -> parent poses."""
+    import io
+
     path = Path(path)
     try:
-        data = np.loadtxt(path, delimiter=",", ndmin=2)
+        data = np.loadtxt(io.StringIO(_text(path, text)), delimiter=",", ndmin=2)
     except ValueError as error:
         raise DataFormatError(f"{path}: not a numeric CSV ({error})") from None
     if data.shape[1] != 8:
         raise DataFormatError(f"{path}: expected 8 columns t,x,y,z,qx,qy,qz,qw; found {data.shape[1]}")
+    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1))
+    if bad.size:
+        raise DataFormatError(f"{path}: row {int(bad[0]) + 1} has a non-finite value (nan or inf)")
+    big = np.flatnonzero(np.max(np.abs(data[:, 1:4]), axis=1) > MAX_TRANSLATION)
+    if big.size:
+        raise DataFormatError(f"{path}: row {int(big[0]) + 1}: the translation is beyond {MAX_TRANSLATION:g}")
     t = data[:, 0]
     if np.any(np.diff(t) <= 0):
         raise DataFormatError(f"{path}: timestamps are not strictly increasing")
@@ -216,7 +291,9 @@ def strided_pairs(n: int, stride: int, step: int = 1) -> list[tuple[int, int]]:
 
 def _angle_disagreement(hand, eye, pairs) -> np.ndarray:
     A, B = relative_motions(hand, eye, pairs)
-    return np.array([abs(rotation_angle_deg(a) - rotation_angle_deg(b)) for a, b in zip(A, B)])
+    if not A:
+        return np.zeros(0)
+    return np.abs(rotation_angles_deg(np.array(A)) - rotation_angles_deg(np.array(B)))
 
 
 def align_streams(t_hand, hand, t_eye, eye, offset: float, margin: float = 0.0):

@@ -12,8 +12,14 @@ marked by ``eps`` (or ``ε``).  Numbers are read exactly as decimals or ratios.
 
 Problem JSON (``"schema": "dqverify.problem/1"``): ``"problem"`` and ``"matrices"`` mapping
 names to lists of rows whose entries are lists of 8 values (component order of
-:mod:`numeric.conventions`), each a JSON number or a string holding an exact decimal or
-rational.
+:mod:`dqverify.conventions`), each a JSON number or a string holding an exact decimal or
+rational.  JSON numbers are read from their decimal text, exactly (``1e-400`` is not 0 and
+``1.00000000000000000001`` is not 1), as are strings.
+
+Limits, so that no number makes a solve silently wrong or unbounded: a number has at most
+:data:`MAX_DIGITS` digits in its numerator and in its denominator (``1e4400`` is refused in every
+tier); exponents have at most 4 digits; :func:`check_range` refuses numbers that float64 cannot
+hold (nonzero magnitudes outside about 1e-300 .. 1e300) before a float64 solve.
 
 >>> parse_quaternion("0.83 - 0.37i + 0.16j - 0.39k")
 (Fraction(83, 100), Fraction(-37, 100), Fraction(4, 25), Fraction(-39, 100))
@@ -29,13 +35,46 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from dqverify.schemas import PROBLEM_SCHEMA
 
 from .matrices import DQMatrix
 from .tiers import EXACT, Tier
 
-__all__ = ["NotationError", "parse_quaternion", "parse_text", "parse_problem_json", "read_problem",
-           "PROBLEM_SCHEMA", "format_dq_text"]
+__all__ = ["NotationError", "parse_quaternion", "parse_text", "parse_problem_json", "parse_problem_bytes",
+           "read_problem", "check_range", "JSONNumber", "MAX_DIGITS", "PROBLEM_SCHEMA", "format_dq_text"]
+
+#: At most this many decimal digits in the numerator and in the denominator of any number.
+MAX_DIGITS = 1000
+_MAX_BITS = int(MAX_DIGITS * 3.3219280948873626) + 1
+#: float64 range used by :func:`check_range`: |log2 x| at most this (2**996 is about 6.7e299).
+_FLOAT64_LOG2 = 996
+
+
+class JSONNumber(str):
+    """The decimal text of a JSON number, kept as written (``json.loads(parse_float=...)``)."""
+
+    def __repr__(self) -> str:
+        return str.__str__(self)
+
+
+def _is_text(value: Any) -> bool:
+    """A JSON string (not the text of a JSON number)."""
+    return isinstance(value, str) and not isinstance(value, JSONNumber)
+
+
+def _short(text: object, limit: int = 40) -> str:
+    """``repr`` of ``text``, cut to ``limit`` characters (messages stay one short line)."""
+    shown = repr(str(text) if isinstance(text, JSONNumber) else text)
+    return shown if len(shown) <= limit else shown[:limit] + "...(" + str(len(str(text))) + " characters)"
+
+
+def _bounded(value: Fraction, where: str, shown: object) -> Fraction:
+    if max(abs(value.numerator), value.denominator).bit_length() > _MAX_BITS:
+        raise NotationError(f"{where}: {_short(shown)} has more than {MAX_DIGITS} digits "
+                            f"(or an exponent beyond about ±{MAX_DIGITS}); scale the problem")
+    return value
 
 # A coefficient is an integer ratio (3/7) or a decimal with an optional short exponent (0.83, 2e-3);
 # a ratio after a decimal point or an exponent is refused, and exponents have at most 4 digits so that
@@ -49,17 +88,21 @@ class NotationError(ValueError):
 
 
 def _fraction(number: str, context: str) -> Fraction:
+    if len(number) > 2 * MAX_DIGITS + 8:
+        raise NotationError(f"the number {_short(number)} has more than {MAX_DIGITS} digits; scale the problem")
     try:
-        return Fraction(number)
+        value = Fraction(number)
     except ZeroDivisionError:
-        raise NotationError(f"zero denominator in {context.strip()!r}") from None
+        raise NotationError(f"zero denominator in {_short(context.strip())}") from None
     except ValueError:
-        raise NotationError(f"cannot read the number {number!r} in {context.strip()!r}") from None
+        raise NotationError(f"cannot read the number {_short(number)} in {_short(context.strip())}") from None
+    return _bounded(value, "number", number)
 
 
 def parse_quaternion(text: str) -> tuple[Fraction, Fraction, Fraction, Fraction]:
     """Read ``a + bi + cj + dk`` (any order, terms may repeat, coefficients optional for units)."""
     source = text.strip()
+    shown = _short(source)
     if not source:
         raise NotationError("empty quaternion entry")
     parts = [Fraction(0)] * 4
@@ -68,10 +111,10 @@ def parse_quaternion(text: str) -> tuple[Fraction, Fraction, Fraction, Fraction]
     while position < len(source):
         match = _TERM.match(source, position)
         if not match or match.end() == position or (match.group(2) is None and match.group(3) is None):
-            raise NotationError(f"cannot read quaternion {text.strip()!r} at {source[position:position + 12]!r}")
+            raise NotationError(f"cannot read quaternion {shown} at {source[position:position + 12]!r}")
         sign, number, unit = match.groups()
         if seen and sign is None:
-            raise NotationError(f"missing + or - between terms in {text.strip()!r}")
+            raise NotationError(f"missing + or - between terms in {shown}")
         value = _fraction(number, text) if number is not None else Fraction(1)
         if sign == "-":
             value = -value
@@ -138,17 +181,27 @@ def parse_text(text: str, tier: Tier = EXACT) -> dict[str, DQMatrix]:
 
 
 def _exact_value(value: Any, where: str) -> Fraction:
+    if isinstance(value, Fraction):
+        return _bounded(value, where, value)
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise NotationError(f"{where}: {value!r} is not a number (use a JSON number or a string like \"-37/100\")")
+        raise NotationError(f"{where}: {_short(value)} is not a number (use a JSON number or a string like "
+                            f"\"-37/100\")")
     if isinstance(value, float) and not math.isfinite(value):
         raise NotationError(f"{where}: non-finite value {value!r}")
-    if isinstance(value, str) and re.search(r"[eE][+-]?\d{5,}", value):
-        raise NotationError(f"{where}: the exponent of {value!r} is too large (at most 4 digits)")
+    if isinstance(value, int):
+        if value.bit_length() > _MAX_BITS:
+            raise NotationError(f"{where}: an integer with more than {MAX_DIGITS} digits; scale the problem")
+        return Fraction(value)
+    if isinstance(value, str):
+        if len(value) > 2 * MAX_DIGITS + 8:
+            raise NotationError(f"{where}: {_short(value)} has more than {MAX_DIGITS} digits; scale the problem")
+        if re.search(r"[eE][+-]?\d{5,}", value):
+            raise NotationError(f"{where}: the exponent of {_short(value)} is too large (at most 4 digits)")
     try:
         result = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
     except (ValueError, ZeroDivisionError):
-        raise NotationError(f"{where}: {value!r} is not an exact decimal or rational") from None
-    return result
+        raise NotationError(f"{where}: {_short(value)} is not an exact decimal or rational") from None
+    return _bounded(result, where, value)
 
 
 def parse_problem_json(document: Any, tier: Tier = EXACT) -> tuple[str | None, dict[str, DQMatrix]]:
@@ -160,7 +213,7 @@ def parse_problem_json(document: Any, tier: Tier = EXACT) -> tuple[str | None, d
         raise NotationError(f"the JSON object has no \"schema\" field; add \"schema\": \"{PROBLEM_SCHEMA}\"")
     if schema != PROBLEM_SCHEMA:
         raise NotationError(f"schema is {schema!r}; expected {PROBLEM_SCHEMA!r}")
-    if "problem" in document and not isinstance(document["problem"], str):
+    if "problem" in document and not _is_text(document["problem"]):
         raise NotationError(f"\"problem\" must be a string such as \"axyb\", not {document['problem']!r}")
     matrices = document.get("matrices")
     if not isinstance(matrices, dict) or not matrices:
@@ -184,22 +237,47 @@ def parse_problem_json(document: Any, tier: Tier = EXACT) -> tuple[str | None, d
             entries.append(out_row)
         result[name] = DQMatrix.from_entries(entries, tier)
     problem = document.get("problem")
-    return (problem if isinstance(problem, str) else None), result
+    return (problem if _is_text(problem) else None), result
+
+
+def _no_duplicates(pairs: list) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            raise NotationError(f"the key {_short(key)} is given twice")
+        out[key] = value
+    return out
+
+
+def load_json_exactly(text: str) -> Any:
+    """``json.loads`` that keeps every number's decimal text (:class:`JSONNumber`) and refuses
+    duplicate keys.  Raises ``json.JSONDecodeError``, ``RecursionError`` or :class:`NotationError`."""
+    return json.loads(text, parse_float=JSONNumber, parse_int=JSONNumber, object_pairs_hook=_no_duplicates)
 
 
 def read_problem(path: Path, tier: Tier = EXACT) -> tuple[str | None, dict[str, DQMatrix]]:
-    """Read a problem file, JSON or text notation, chosen by content."""
+    """Read a problem file, JSON or text notation, chosen by content (the file is read once)."""
     try:
-        raw = Path(path).read_bytes()
+        with open(path, "rb") as handle:
+            raw = handle.read()
     except OSError as error:
         raise NotationError(f"cannot read {path}: {error.strerror or error}") from None
+    return parse_problem_bytes(raw, str(path), tier)
+
+
+def parse_problem_bytes(raw: bytes, name: str, tier: Tier = EXACT) -> tuple[str | None, dict[str, DQMatrix]]:
+    """Read a problem from the bytes of a file called ``name`` (for messages): JSON or text notation,
+    chosen by content.  JSON numbers are read exactly, from their decimal text."""
+    path = name
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise NotationError(f"{path} is not UTF-8 text") from None
+    if text.startswith("\ufeff"):
+        text = text[1:]
     if text.lstrip()[:1] in ("{", "["):
         try:
-            document = json.loads(text)
+            document = load_json_exactly(text)
         except json.JSONDecodeError as error:
             raise NotationError(f"{path}: malformed JSON at line {error.lineno}: {error.msg}") from None
         except RecursionError:
@@ -211,6 +289,28 @@ def read_problem(path: Path, tier: Tier = EXACT) -> tuple[str | None, dict[str, 
         problem = first.group(1)
         text = text[:first.start()] + text[first.end():]
     return problem, parse_text(text, tier)
+
+
+def check_range(matrices: dict[str, DQMatrix], tier_name: str) -> None:
+    """Refuse, before a float64 solve, numbers that float64 cannot hold: a nonzero magnitude
+    outside about 1e-300 .. 1e300 would become 0 or inf (a silently wrong answer).  The other
+    tiers hold every number the reader accepts.  ``matrices`` are exact (as read)."""
+    if tier_name != "float64":
+        return
+    from .tiers import to_fraction
+
+    for name, M in matrices.items():
+        for index, value in np.ndenumerate(M.data):
+            f = to_fraction(value)
+            if f == 0:
+                continue
+            log2 = abs(f.numerator).bit_length() - f.denominator.bit_length()
+            if abs(log2) > _FLOAT64_LOG2:
+                c, i, j = index
+                raise NotationError(
+                    f"{name}[{i + 1},{j + 1}] component {c + 1}: {_decimal(f, 3)} is outside the float64 range "
+                    f"(nonzero magnitudes between about 1e-300 and 1e300); use --tier exact, ball or mp, "
+                    f"or scale the problem")
 
 
 def format_dq_text(X: DQMatrix, digits: int | None = None) -> str:

@@ -43,7 +43,7 @@ __all__ = [
 SCHEMA_ID = VECTORS_SCHEMA
 COMPONENTS = ["st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k"]
 DIGITS = 50
-UNIT_ROUNDOFF = 2.0 ** -52
+UNIT_ROUNDOFF = FLOAT64.eps
 FAMILIES = ("axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig", "handeye")
 _NCOMP = {"dq": 8, "q": 4}
 
@@ -166,11 +166,25 @@ def decode_value(spec: dict, candidate: Any, layout: str = "json") -> np.ndarray
             raise ValueError("the output object has no 'decimal', 'value' or 'exact'")
 
     def number(x):
+        # Out-of-range answers become +-inf (and fail their vector); nothing here can take long:
+        # decimal strings go straight to float (any exponent), ratios are at most 1000 characters.
         if isinstance(x, bool):
             raise ValueError("booleans are not numbers")
         if isinstance(x, str):
-            return float(Fraction(x.strip()))
-        return float(x)
+            text = x.strip()
+            if len(text) > 1000:
+                raise ValueError(f"a number of {len(text)} characters (at most 1000)")
+            if "/" not in text:
+                return float(text)
+            value = Fraction(text)
+            try:
+                return float(value)
+            except OverflowError:
+                return math.copysign(math.inf, value)
+        try:
+            return float(x)
+        except OverflowError:                      # a huge Python int
+            return math.copysign(math.inf, x)
 
     try:
         raw = np.asarray(candidate, dtype=object)
@@ -189,9 +203,7 @@ def decode_value(spec: dict, candidate: Any, layout: str = "json") -> np.ndarray
             arr = arr.reshape(want)                      # MATLAB drops trailing singleton dimensions
         if arr.shape != want:
             raise ValueError(f"shape {list(arr.shape)}, expected {list(want)}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError("non-finite entries")
-    return arr
+    return arr                     # non-finite entries are kept: they fail their vector in grade_vector
 
 
 # --- condition numbers (mp, from exact rationals) -------------------------------------------------
@@ -259,8 +271,7 @@ def _hermitian(rng, n):
 
 def _ball_sqrt(value: Any):
     tier = ball_tier(200)
-    with tier.context():
-        return tier.scalar(to_fraction(value)).sqrt()
+    return tier.sqrt(tier.scalar(to_fraction(value)))
 
 
 # --- families --------------------------------------------------------------------------------------
@@ -636,6 +647,8 @@ def grade_vector(vector: dict, answers: dict[str, np.ndarray]) -> dict:
             result[name] = {"error": math.inf, "tolerance": base, "passed": False, "shape": list(cand.shape)}
             continue
         err = float(np.max(np.abs(cand - ref))) if ref.size else 0.0
+        if not np.all(np.isfinite(cand)):
+            err = math.inf                          # NaN or inf in the answer: this vector fails
         limit = base + float(spec["bound"])
         result[name] = {"error": err, "tolerance": limit, "passed": bool(err <= limit)}
     return {"passed": all(r["passed"] for r in result.values()), "outputs": result}

@@ -87,6 +87,8 @@ def _portable(result: CheckResult) -> CheckResult:
 def _child(checks: tuple[Check, ...], context: CheckContext, connection) -> None:
     """In the forked child: run the checks one by one, sending each result as it is done."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)    # the parent handles Ctrl-C and kills us
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)   # not the command line's handler: die quietly
+    _die_with_parent()
     try:
         for index, check in enumerate(checks):
             result = _portable(_run_check(check, context))
@@ -100,6 +102,21 @@ def _child(checks: tuple[Check, ...], context: CheckContext, connection) -> None
         connection.send(("done", None))
     finally:
         connection.close()
+
+
+def _die_with_parent() -> None:
+    """Linux: the kernel sends this child SIGKILL when its parent dies, however the parent ends
+    (even by SIGKILL), so no check keeps computing as an orphan.  Elsewhere nothing happens."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
 
 
 def _stop(process) -> None:

@@ -20,7 +20,8 @@ from html import escape as _html_escape
 
 from markupsafe import Markup
 
-__all__ = ["split_math", "statement_html", "statement_tex", "tex_escape", "math_html", "MathConversionError"]
+__all__ = ["split_math", "statement_html", "statement_tex", "tex_escape", "tex_is_safe", "math_html",
+           "MathConversionError"]
 
 
 class MathConversionError(ValueError):
@@ -193,10 +194,43 @@ def _balanced(latex: str) -> bool:
     return depth == 0
 
 
+#: TeX that could read or write files, run programs, or change how TeX reads what follows (so that
+#: the rest could do so): a statement holding any of it is shown as escaped source, never run.
+#: Results files come from others (CI artifacts), so their statements are untrusted.
+_UNSAFE_TEX = re.compile(
+    r"\\(?:input|include|includeonly|InputIfFileExists|IfFileExists|openin|openout|read|readline|write|"
+    r"immediate|closein|closeout|newread|newwrite|endinput|catcode|lccode|uccode|sfcode|mathcode|delcode|"
+    r"csname|endcsname|string|scantokens|detokenize|unexpanded|expandafter|noexpand|def|edef|gdef|xdef|let|"
+    r"futurelet|global|outer|long|newcommand|renewcommand|providecommand|newenvironment|renewenvironment|"
+    r"DeclareRobustCommand|makeatletter|makeatother|usepackage|RequirePackage|documentclass|special|"
+    r"pdf[A-Za-z]*|directlua|latelua|includegraphics|verbatiminput|lstinputlisting|loop|repeat|"
+    r"every[A-Za-z]*|output|shipout|jobname|batchmode|nonstopmode|scrollmode|errorstopmode|"
+    r"end\s*\{\s*document|begin\s*\{\s*filecontents)(?![A-Za-z])"
+    r"|\^\^"                        # ^^5c is a backslash to TeX
+    r"|filecontents"
+)
+
+
+def tex_is_safe(statement: str) -> bool:
+    """Whether ``statement`` is free of the TeX of :data:`_UNSAFE_TEX`.
+
+    >>> tex_is_safe(r"$\\|X\\|_{F^R}$"), tex_is_safe(r"$\\input{/etc/passwd}$"), tex_is_safe("$^^5cinput x$")
+    (True, False, False)
+    """
+    return _UNSAFE_TEX.search(statement or "") is None
+
+
 def statement_tex(statement: str) -> Markup:
     """The statement for LaTeX: math kept as it is, text mode made safe.  Math segments with
     unbalanced braces or an unmatched ``\\begin``/``\\end`` (OCR damage) are shown verbatim-escaped
-    instead of breaking the document."""
+    instead of breaking the document, and so is a whole statement with TeX that could touch files
+    (:func:`tex_is_safe`: ``\\input``, ``\\write``, ``\\catcode``, ``\\csname``, ``^^``, ...).
+
+    >>> print(statement_tex(r"$\\input{/etc/passwd}$"))
+    \\texttt{\\$\\textbackslash{}input\\{/etc/passwd\\}\\$}
+    """
+    if not tex_is_safe(statement):
+        return Markup(r"\texttt{" + tex_escape(statement) + "}")
     out = []
     for kind, chunk in split_math(statement or ""):
         if kind == "text":

@@ -67,6 +67,16 @@ def validate_results(document: Any, where: str = "results") -> None:
             raise ResultsError(f"{where}: claim {claim['id']}: unknown verdict {claim['verdict']!r}")
         if not isinstance(claim["evidence"], list) or not all(isinstance(e, dict) for e in claim["evidence"]):
             raise ResultsError(f"{where}: claim {claim['id']}: 'evidence' must be a list of objects")
+        if claim["statement"] is not None and not isinstance(claim["statement"], str):
+            raise ResultsError(f"{where}: claim {claim['id']}: 'statement' must be a string")
+        paper = claim.get("paper") or claim["id"].split(":", 1)[0]
+        if not isinstance(paper, str) or not _PAPER_KEY.fullmatch(paper):
+            # the paper key becomes a LaTeX label and an HTML anchor: letters, digits, - and _ only
+            raise ResultsError(f"{where}: claim {claim['id'][:60]!r}: the paper {str(paper)[:40]!r} is not a paper "
+                               f"key (letters, digits, - and _)")
+
+
+_PAPER_KEY = re.compile(r"[A-Za-z0-9_-]{1,40}")
 
 
 # --- pretty printing of counterexamples and evidence -------------------------------------------------
@@ -354,6 +364,7 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
             "checks": [_check_view(e) for e in claim["evidence"]],
             "refuted": claim["verdict"] == "REFUTED",
             "seconds": (document.get("timing") or {}).get("claims", {}).get(claim["id"]),
+            "mutants": None,                 # "k/n killed", set by _mutation_view when the run had mutants
         }
 
     counts = []

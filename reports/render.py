@@ -168,7 +168,9 @@ def compile_pdf(tex: str, figs: list[dict], *, figure_dir: str = FIGURE_DIR, tim
             (work_path / figure_dir / f"{fig['name']}.png").write_bytes(fig["png"])
         (work_path / "report.tex").write_text(tex, encoding="utf-8")
         command = [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", "report.tex"]
-        env = dict(os.environ, TEXMFOUTPUT=str(work_path), openout_any="p")
+        # TeX never reads or writes a file outside the work directory, and never runs a program:
+        # paranoid openin/openout (no absolute paths, no ..), no shell escape (results are input from others)
+        env = dict(os.environ, TEXMFOUTPUT=str(work_path), openout_any="p", openin_any="p", shell_escape="f")
         for _ in range(2):
             try:
                 run = subprocess.run(command, cwd=work, capture_output=True, text=True, timeout=timeout,

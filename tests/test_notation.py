@@ -230,9 +230,10 @@ def test_problem_json_errors_name_the_matrix(document, words):
         assert word in str(info.value)
 
 
-@pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity", "1e999"])
+@pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity", "1e9999"])
 def test_problem_json_non_finite_from_a_file(tmp_path, literal):
-    """Python's json reads NaN and Infinity (and 1e999 overflows to inf); all are refused."""
+    """Python's json reads NaN and Infinity; all are refused.  JSON numbers are read exactly from
+    their text (issue #19), so 1e999 is the exact 10**999; 1e9999 is beyond MAX_DIGITS and refused."""
     path = tmp_path / "p.json"
     path.write_text('{"schema": "dqverify.problem/1", "matrices": {"E": [[[0, 0, %s, 0, 0, 0, 0, 0]]]}}' % literal)
     with pytest.raises(NotationError, match=r"E\[1,1\]"):
