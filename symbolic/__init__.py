@@ -1,7 +1,7 @@
 """Exact dual quaternion algebra on SymPy (the ``symbolic`` tier of dqverify).
 
 Quaternion and dual quaternion matrices are immutable values built from real
-``sympy.ImmutableMatrix`` components; conventions come from :mod:`numeric.conventions`.
+``sympy.ImmutableMatrix`` components; conventions come from :mod:`dqverify.conventions`.
 """
 from dqverify.symbolic.axyb import stacked_unknowns, theorem_35_matrices, theorem_36_matrices
 from dqverify.symbolic.dualquaternion import DualQuaternionMatrix
@@ -10,6 +10,7 @@ from dqverify.symbolic.structures import (
     H1,
     H2,
     H_D,
+    H_D_BLOCKS,
     N1_PRINTED_SIGNS,
     N2_OCR_SIGNS,
     N2_PRINTED_SIGNS,
@@ -40,6 +41,7 @@ __all__ = [
     "H1",
     "H2",
     "H_D",
+    "H_D_BLOCKS",
     "N1_PRINTED_SIGNS",
     "N2_OCR_SIGNS",
     "N2_PRINTED_SIGNS",

@@ -1,7 +1,7 @@
 """Exact dual quaternion matrices ``X = X_st + X_I eps`` on SymPy (paper axyb, Section 2).
 
 Components are ordered ``[st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k]`` as fixed in
-:mod:`numeric.conventions`.  The real representation ``psi`` is the one printed in paper axyb,
+:mod:`dqverify.conventions`.  The real representation ``psi`` is the one printed in paper axyb,
 Definition 2.1, and ``psi_c`` is its first block column.
 
 >>> X = DualQuaternionMatrix.generic("x", 1, 2)
@@ -304,7 +304,7 @@ class DualQuaternionMatrix:
         """Real representation ``psi(X)``, ``8m x 8n`` (paper axyb, Definition 2.1).
 
         ``psi(X) = [[R(X_st), 0], [R(X_I), R(X_st)]]`` with ``R`` the printed 4 x 4 block
-        pattern :data:`numeric.conventions.PSI_PRINTED_PATTERN`.
+        pattern :data:`dqverify.conventions.PSI_PRINTED_PATTERN`.
         """
         r_st = self._st.real_representation()
         r_i = self._dual.real_representation()

@@ -2,7 +2,7 @@
 
 A quaternion matrix is ``Q = Q0 + Q1 i + Q2 j + Q3 k`` with real ``m x n`` components
 ``Q0..Q3`` (paper axyb, Section 2).  The product is written out with the Hamilton formulas
-and is deliberately *not* driven by :data:`numeric.conventions.QUATERNION_TABLE`: the numeric
+and is deliberately *not* driven by :data:`dqverify.conventions.QUATERNION_TABLE`: the numeric
 layer uses the table, and the two implementations are cross-checked in the tests.
 
 ``sympy.Quaternion`` is never placed inside a ``Matrix`` (its rank is wrong, see DESIGN.md).
