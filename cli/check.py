@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import textwrap
 from pathlib import Path
 
 from rich.console import Console
@@ -12,7 +13,7 @@ from rich.table import Table
 
 from dqverify.proofs.junit import junit_xml
 from dqverify.proofs.model import CheckContext, Verdict
-from dqverify.proofs.registry import PAPERS, UnknownClaim
+from dqverify.proofs.registry import UnknownClaim
 from dqverify.proofs.replay import replay_claim
 from dqverify.proofs.runner import (
     DEFAULT_TIMEOUT,
@@ -24,7 +25,7 @@ from dqverify.proofs.runner import (
 )
 
 from .baseline import compare, load_baseline
-from .claims import current_registry, select_claims
+from .claims import PAPERS_HELP, add_paper_options, exit_code, registry_for, select_claims
 from .errors import UsageError
 from .files import check_output_file, read_json, refuse_overwrite, write_all_atomic
 
@@ -54,6 +55,10 @@ exit codes: 0 all verdicts as expected, 1 a verdict differs, 2 usage or input er
     fails on it), 1 it no longer fails, 2 FILE is unreadable or holds no counterexample
     of ID.  FILE is a results file, one claim record from it, or a bare counterexample.
   Ctrl-C: 130, SIGTERM: 143; the forked children are killed and nothing is written.
+  a paper plugin that does not load: one line naming it, the other papers still run and
+    their results are written, and the exit code is 2.
+
+%s
 
 time budget: --timeout SECONDS (default 300) per claim.  Each claim's checks run in a
   forked child process; a claim that overruns is killed and becomes INCONCLUSIVE
@@ -67,7 +72,8 @@ examples:
   dqverify check --quick --junit junit.xml
   dqverify check --baseline results-baseline.json
   dqverify check --claim axyb:thm3.5 --replay results.json
-"""
+  dqverify check --papers-from claims.py --paper mypaper --quick
+""" % "\n".join(textwrap.wrap(PAPERS_HELP, 88))
 
 
 
@@ -98,7 +104,7 @@ def _jobs(text: str) -> int:
 def add_parser(sub) -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="run the checks and compare every verdict with its expected verdict",
                            formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG)
-    check.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
+    add_paper_options(check)
     check.add_argument("--claim", action="append", default=[], metavar="ID",
                        help="only this claim (repeatable), e.g. axyb:thm2.2")
     check.add_argument("--quick", action="store_true",
@@ -176,7 +182,9 @@ def run(args: argparse.Namespace) -> int:
             mutation = mutation_summary(claims, mutants)
 
     options = {"paper": args.paper, "claim": args.claim, "mutants": bool(args.mutants)}
-    document = results_document(run, options, mutants, mutation)
+    if args.papers_from:
+        options["papers_from"] = list(args.papers_from)
+    document = results_document(run, options, mutants, mutation, papers=registry.papers)
     outputs = {}                     # both are written, then both renamed: never one new beside one old
     if args.json is not None:
         outputs[args.json] = json.dumps(document, indent=1, sort_keys=True) + "\n"
@@ -205,11 +213,11 @@ def run(args: argparse.Namespace) -> int:
     survivors = _report_mutation(mutation, out) if mutation is not None else 0
     if baseline is not None:
         status = _report_baseline(baseline, run, registry, out)
-        return EXIT_DIFFERS if survivors else status
+        return exit_code(args, EXIT_DIFFERS if survivors else status)
     if unexpected or survivors:
-        return EXIT_DIFFERS
+        return exit_code(args, EXIT_DIFFERS)
     out.print("every verdict is as expected")
-    return EXIT_OK
+    return exit_code(args, EXIT_OK)
 
 
 def _report_mutation(mutation: dict, out: Console) -> int:
@@ -266,11 +274,11 @@ def _replay(args: argparse.Namespace) -> int:
         if value is not None:
             raise UsageError(f"--replay cannot be combined with {flag}")
     try:
-        claim = current_registry().get(args.claim[0])
+        claim = registry_for(args).get(args.claim[0])
     except UnknownClaim as error:
         raise UsageError(f"unknown claim id {error.args[0]!r}; `dqverify list` shows the ids") from None
     document = read_json(args.replay, "replay file")
-    return _replay_within_budget(claim, document, args, args.timeout)
+    return exit_code(args, _replay_within_budget(claim, document, args, args.timeout))
 
 
 def _replay_within_budget(claim, document, args: argparse.Namespace, timeout: float) -> int:

@@ -16,11 +16,10 @@ import sys
 from pathlib import Path
 
 from dqverify.proofs.model import CheckContext
-from dqverify.proofs.registry import PAPERS
 from dqverify.proofs.runner import results_document, run_claims
 from dqverify.reports import PdfError, render_report, validate_results
 
-from .claims import select_claims
+from .claims import PAPERS_HELP, add_paper_options, check_paper_option, exit_code, select_claims
 from .errors import UsageError
 from .files import check_output_dir, read_json, refuse_overwrite, write_all_atomic, write_atomic
 
@@ -55,10 +54,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="comma-separated subset of html,tex,pdf (default all three)")
     report.add_argument("--bench", metavar="FILE", type=Path, default=DEFAULT_BENCH,
                         help="hand-eye benchmark JSON to plot if it exists (default bench/handeye-results.json)")
-    group = report.add_argument_group("when the checks run (no --results)")
+    group = report.add_argument_group("when the checks run (no --results)", PAPERS_HELP)
     group.add_argument("--quick", action="store_true", help="smaller sizes and fewer samples")
     group.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
-    group.add_argument("--paper", choices=sorted(PAPERS), help="only the claims of this paper")
+    add_paper_options(group)
     group.add_argument("--claim", action="append", default=[], metavar="ID", help="only this claim (repeatable)")
     group.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
     return report
@@ -77,7 +76,10 @@ def _run_checks(args: argparse.Namespace) -> dict:
                   f"({outcome.seconds:.1f}s)", file=sys.stderr, flush=True)
 
     run = run_claims(registry, claims, CheckContext(seed=args.seed, quick=args.quick), done=done)
-    return results_document(run, {"paper": args.paper, "claim": args.claim})
+    options = {"paper": args.paper, "claim": args.claim}
+    if args.papers_from:
+        options["papers_from"] = list(args.papers_from)
+    return results_document(run, options, papers=registry.papers)
 
 
 def _bench(path: Path | None) -> dict | None:
@@ -94,6 +96,8 @@ def _bench(path: Path | None) -> dict | None:
 def run(args: argparse.Namespace) -> int:
     """Run ``dqverify report``; return the exit code (0 when the report was written)."""
     out: Path = args.out
+    if args.results is None:
+        check_paper_option(args)                  # an unknown --paper is refused before anything is written
     if out.exists() and not out.is_dir():
         raise UsageError(f"cannot write the report: {out} exists and is not a directory")
     names = ["report.html", "report.tex", "report.pdf"] + ([] if args.results is not None else ["results.json"])
@@ -125,4 +129,4 @@ def run(args: argparse.Namespace) -> int:
     for name in ("report.html", "report.tex", "report.pdf"):
         if name in files:
             print(f"wrote {out / name}")
-    return 0
+    return exit_code(args, 0)

@@ -15,6 +15,10 @@ Rooms (imports flow downward only; ``tests/test_layers.py`` enforces it):
 ``dqverify.cli``            the ``dqverify`` command; nothing imports it
 ==========================  =====================================================================
 
+``dqverify.authoring`` (``from dqverify import authoring``) is the claim-authoring API for papers
+of one's own: claims, check builders, brute force, instance generators and predicates
+(:mod:`dqverify.proofs.authoring`).
+
 >>> import dqverify
 >>> A = dqverify.DQMatrix.from_rows([[[1, 2, 0, 0, 0, 0, 0, 0]]], dqverify.EXACT)
 >>> (A @ A).to_rows()
@@ -63,12 +67,18 @@ _EXPORTS = {
     # errors
     "InputError": "dqverify.errors",
 }
+#: public module name -> the module it is
+_MODULES = {"authoring": "dqverify.proofs.authoring"}
 _ALIASES = {"oracle_families": "FAMILIES", "build_oracle_family": "build_family", "oracle_array": "reference_array"}
 
-__all__ = sorted(_EXPORTS) + ["__version__"]
+__all__ = sorted([*_EXPORTS, *_MODULES]) + ["__version__"]
 
 
 def __getattr__(name: str):
+    if name in _MODULES:
+        value = importlib.import_module(_MODULES[name])
+        globals()[name] = value
+        return value
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'dqverify' has no attribute {name!r}")
@@ -78,4 +88,4 @@ def __getattr__(name: str):
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+    return sorted(set(globals()) | set(_EXPORTS) | set(_MODULES))

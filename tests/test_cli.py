@@ -79,7 +79,7 @@ def test_same_seed_gives_identical_results(tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["check", "--claim", "axyb:nope"], "unknown claim id"),
-    (["check", "--paper", "nonsense"], "invalid choice"),
+    (["check", "--paper", "nonsense"], "unknown paper 'nonsense'"),     # checked after the plugins load (#16)
     (["check", "--seed", "x"], "invalid int"),
     (["frobnicate"], "invalid choice"),
     (["check", "--claim", "axyb:thm2.3", "--json", "/nonexistent-dir/r.json"], "does not exist"),
