@@ -43,6 +43,9 @@ __all__ = [
     "CheckResult",
     "Check",
     "Claim",
+    "Source",
+    "SEVERITIES",
+    "check_origin",
     "CheckContext",
     "Decision",
     "combine",
@@ -173,6 +176,99 @@ class Mutant:
 
 MUTANT_SEPARATOR = "~"
 
+#: How much a REFUTED claim's error matters (issue #16): ``substantive``, the theorem as stated is
+#: false; ``presentational``, a typo, a wrong size or an OCR reading, where the corrected form holds
+#: and the conclusion survives.
+SEVERITIES = ("substantive", "presentational")
+
+
+@dataclass(frozen=True)
+class Source:
+    """Where a statement is printed: page, equation, and the line span in the paper's text file.
+
+    >>> Source(page=7, equation="(3.2)", lines=(120, 131)).describe()
+    'p. 7, eq. (3.2), lines 120-131'
+    """
+
+    page: int | str | None = None
+    equation: str = ""
+    lines: tuple[int, int] | None = None
+    file: str = ""
+
+    def __post_init__(self) -> None:
+        if self.lines is not None:
+            lines = tuple(self.lines)
+            if len(lines) != 2 or not all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in lines) \
+                    or lines[0] > lines[1]:
+                raise ValueError(f"lines must be (first, last), positive and in order; got {self.lines!r}")
+            object.__setattr__(self, "lines", lines)
+
+    def describe(self) -> str:
+        parts = []
+        if self.file:
+            parts.append(self.file)
+        if self.page not in (None, ""):
+            parts.append(f"p. {self.page}")
+        if self.equation:
+            parts.append(f"eq. {self.equation}")
+        if self.lines is not None:
+            parts.append(f"lines {self.lines[0]}-{self.lines[1]}" if self.lines[0] != self.lines[1]
+                         else f"line {self.lines[0]}")
+        return ", ".join(parts)
+
+    def as_json(self) -> dict:
+        return {"page": self.page, "equation": self.equation,
+                "lines": list(self.lines) if self.lines is not None else None, "file": self.file}
+
+
+_MACHINERY = ("dqverify.proofs.checks", "dqverify.proofs.reduction_checks", "functools")
+
+
+def check_origin(check: "Check") -> dict:
+    """The ``module:function`` (and file, line) of the code a check runs, derived from ``check.run``.
+
+    The builders (:func:`dqverify.proofs.checks.sampled_check`, ``symbolic_identity_check``,
+    ``reduction_check``) return closures of their own; the origin is then the function they wrap
+    (the sampler or the case builder), found in the closure.
+
+    >>> def run(context):
+    ...     return CheckResult("proved", "everything", "exact")
+    >>> check_origin(Check("c", "exact", run))["function"].endswith(":run")
+    True
+    """
+    import functools
+    import inspect
+
+    def unwrap(obj):
+        while isinstance(obj, functools.partial):
+            obj = obj.func
+        return inspect.unwrap(obj) if callable(obj) else obj
+
+    target = unwrap(check.run)
+    seen = set()
+    while getattr(target, "__module__", None) in _MACHINERY and id(target) not in seen:
+        seen.add(id(target))
+        cells = [unwrap(c.cell_contents) for c in (getattr(target, "__closure__", None) or ())
+                 if _cell_full(c)]
+        inner = [c for c in cells if inspect.isfunction(c)]
+        if not inner:
+            break
+        outside = [c for c in inner if c.__module__ not in _MACHINERY]
+        target = outside[0] if outside else inner[0]
+    module = getattr(target, "__module__", None) or "?"
+    name = getattr(target, "__qualname__", None) or type(target).__qualname__
+    code = getattr(target, "__code__", None)
+    return {"function": f"{module}:{name}", "file": code.co_filename if code else None,
+            "line": code.co_firstlineno if code else None}
+
+
+def _cell_full(cell) -> bool:
+    try:
+        cell.cell_contents
+    except ValueError:
+        return False
+    return True
+
 
 @dataclass(frozen=True)
 class Claim:
@@ -195,6 +291,16 @@ class Claim:
     pending: str = ""
     mutants: tuple[Mutant, ...] = ()
     mutant_of: str = ""
+    #: where the statement is printed (page, equation, line span); see :class:`Source`
+    source: Source | None = None
+    #: for a REFUTED claim: "substantive" or "presentational" (:data:`SEVERITIES`); "" when not given
+    severity: str = ""
+
+    def __post_init__(self) -> None:
+        if self.severity and self.severity not in SEVERITIES:
+            raise ValueError(f"{self.id}: severity must be one of {', '.join(SEVERITIES)}, not {self.severity!r}")
+        if self.source is not None and not isinstance(self.source, Source):
+            raise ValueError(f"{self.id}: source must be a Source")
 
     def mutant_claims(self) -> list["Claim"]:
         """Each mutant as a claim ``<id>~<mutant name>`` whose expected verdict is REFUTED."""

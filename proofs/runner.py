@@ -17,10 +17,11 @@ from typing import Callable, Iterable
 
 from dqverify.schemas import RESULTS_SCHEMA
 
-from .model import Check, CheckContext, CheckResult, Claim, Decision, Verdict, combine, combine_parts, jsonable
+from .model import (Check, CheckContext, CheckResult, Claim, Decision, Verdict, check_origin, combine, combine_parts,
+                    jsonable)
 from .registry import Registry, default_registry
 
-__all__ = ["ClaimOutcome", "RunResult", "check", "run_claims", "run_mutants", "mutation_summary", "results_document", "environment", "RESULTS_SCHEMA",
+__all__ = ["ClaimOutcome", "RunResult", "check", "run_claims", "run_mutants", "mutation_summary", "results_document", "severity_counts", "environment", "RESULTS_SCHEMA",
            "DEFAULT_TIMEOUT", "fork_available", "default_jobs"]
 
 _GOOD = (Verdict.PROVED, Verdict.CONFIRMED)
@@ -452,6 +453,7 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
             "reason": result.reason,
             "evidence": jsonable(result.evidence),
             "counterexample": jsonable(result.counterexample),
+            "origin": check_origin(check)["function"],
         })
     refuting = next((c for c in checks if c["counterexample"]), None)
     counterexample = refuting["counterexample"] if refuting else None
@@ -479,14 +481,28 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
         "evidence": checks,
         "counterexample": counterexample,
         "counterexample_check": refuting["name"] if refuting else None,
+        "source": claim.source.as_json() if claim.source is not None else None,
+        "severity": claim.severity or None,
     }
 
 
+def severity_counts(run: RunResult) -> dict[str, dict[str, int]]:
+    """Per paper, the REFUTED claims by severity: substantive, presentational, and not classified yet."""
+    table: dict[str, dict[str, int]] = {}
+    for o in run.outcomes:
+        if o.verdict is Verdict.REFUTED and not o.claim.mutant_of:
+            row = table.setdefault(o.claim.paper, {"substantive": 0, "presentational": 0, "unclassified": 0})
+            row[o.claim.severity or "unclassified"] += 1
+    return table
+
+
 def results_document(run: RunResult, options: dict, mutants: RunResult | None = None,
-                     mutation: dict | None = None) -> dict:
+                     mutation: dict | None = None, papers=()) -> dict:
     """The ``dqverify.results/1`` document.  Only ``generated`` and ``timing`` vary between
     runs with the same seed; everything else is deterministic.  With ``mutants`` (a run of
-    :func:`run_mutants`) it also carries ``mutation`` (:func:`mutation_summary`) and ``mutants``."""
+    :func:`run_mutants`) it also carries ``mutation`` (:func:`mutation_summary`) and ``mutants``.
+    ``papers`` (:class:`~dqverify.proofs.registry.Paper` objects, e.g. ``registry.papers``) adds
+    ``papers``: the title and source of every paper with a claim in the run (plugins included)."""
     document = {
         "schema": RESULTS_SCHEMA,
         "generated": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
@@ -498,11 +514,16 @@ def results_document(run: RunResult, options: dict, mutants: RunResult | None = 
             "claims": len(run.outcomes),
             "unexpected": [o.claim.id for o in run.unexpected()],
             "counts": run.counts(),
+            "severity": severity_counts(run),
         },
         "claims": [_outcome_record(o) for o in run.outcomes],
         "timing": {"total_seconds": round(run.seconds, 3),
                    "claims": {o.claim.id: round(o.seconds, 3) for o in run.outcomes}},
     }
+    in_run = {o.claim.paper for o in run.outcomes}
+    described = {p.key: {"title": p.title, "source": p.source} for p in papers if p.key in in_run}
+    if described:
+        document["papers"] = described
     if mutants is not None:
         document["mutation"] = mutation
         document["mutants"] = [{**_outcome_record(o), "mutant_of": o.claim.mutant_of} for o in mutants.outcomes]

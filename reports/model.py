@@ -79,6 +79,16 @@ def validate_results(document: Any, where: str = "results") -> None:
 _PAPER_KEY = re.compile(r"[A-Za-z0-9_-]{1,40}")
 
 
+def _paper_title(document: dict, key: str) -> str:
+    """The paper's title: the built-in one, else the one a plugin paper gave (results ``papers``), else its key."""
+    if key in PAPER_TITLES:
+        return PAPER_TITLES[key]
+    described = document.get("papers")
+    entry = described.get(key) if isinstance(described, dict) else None
+    title = entry.get("title") if isinstance(entry, dict) else None
+    return title[:MAX_TEXT] if isinstance(title, str) and title.strip() else key
+
+
 # --- pretty printing of counterexamples and evidence -------------------------------------------------
 
 _NUMBER = re.compile(r"^-?\d+(/\d+)?$|^-?\d*\.\d+([eE][-+]?\d+)?$|^-?\d+[eE][-+]?\d+$")
@@ -419,7 +429,7 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
         "schema": document["schema"],
         "verdicts": VERDICTS,
         "verdict_meaning": VERDICT_MEANING,
-        "papers": [{"key": p, "title": PAPER_TITLES.get(p, p), "short": PAPER_SHORT.get(p, p),
+        "papers": [{"key": p, "title": _paper_title(document, p), "short": PAPER_SHORT.get(p, p),
                     "claims": [views[c["id"]] for c in claims if _paper_of(c) == p]} for p in papers],
         "counts": counts,
         "totals": totals,
