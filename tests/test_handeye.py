@@ -1,13 +1,18 @@
-"""Hand-eye calibration (paper sdqo, Section 5): numeric.handeye, numeric.handeye_data, the CLI.
+"""Hand-eye calibration (paper sdqo, Section 5, and issue #17): numeric.handeye, numeric.handeye_data, the CLI.
 
 Seeds are fixed in the test bodies.  Tolerances, as measured (OpenCV 5.1.0, numpy 2.x):
 * noise-free synthetic: our X, Y within 1e-9 of the truth (observed ~1e-15), OpenCV within 1e-6
   of ours (observed ~1e-14);
-* noisy synthetic (0.2 deg / 0.002 per pose, 5 seeds): mean error within 1.5x of the best OpenCV
-  method's mean (observed ratios about 1.15 rotation (ANDREFF best) and 1.4 translation);
+* noisy synthetic (0.2 deg / 0.002 per pose, 5 seeds): mean error of the default method within
+  1.2x of the best OpenCV method's mean, of the paper's method within 1.5x (observed ratios of the
+  paper's method about 1.15 rotation (ANDREFF best) and 1.4 translation);
+* one small seeded scenario of each kind of the benchmark (bench/handeye.py: noise, 2 corrupted
+  poses with robust=True, axes within 5 deg, small rotations, 4 poses, 40 poses): median of the
+  default within 1.2x of the best OpenCV method's, as the benchmark demands;
 * opencv-regression-24871: the exact answer to 1e-9 (observed 2e-15);
-* tabb vs the published AA_RPI X/Z: observed 0.545 / 0.503 deg and 33.6 / 36.9 / 34.8 mm;
-  asserted < 0.6 deg and < 40 mm.
+* tabb vs the published AA_RPI X/Z: paper's method observed 0.545 / 0.503 deg and 33.6 / 36.9 /
+  34.8 mm (asserted < 0.6 deg and < 40 mm); the default's residuals within 2% of the paper's;
+* ``method="paper"`` reproduces the values of the two-stage solver before issue #17 to 1e-12.
 """
 from __future__ import annotations
 
@@ -20,8 +25,9 @@ import numpy as np
 import pytest
 
 from dqverify.numeric.handeye import (
-    DegenerateMotionError, dq_mul, homogeneous, homogeneous_to_dq, invert, paper_formulation_determines_dual_part,
-    rotation_angle_deg, rotation_from_quat, rotation_matrix, solve_handeye_axxb, solve_handeye_axyb,
+    DegenerateMotionError, calibrate_handeye, check_frame_convention, dq_mul, homogeneous, homogeneous_to_dq, invert,
+    paper_formulation_determines_dual_part, region_contains, rotation_angle_deg, rotation_from_quat,
+    rotation_matrix, solve_handeye_axxb, solve_handeye_axyb,
 )
 from dqverify.numeric import handeye_data as hd
 
@@ -111,22 +117,22 @@ def test_opencv_robot_world_agrees_on_noise_free(method):
 # --- noisy synthetic ---------------------------------------------------------------------------------
 
 NOISY_SEEDS = (20240601, 20240602, 20240603, 20240604, 20240605)
-RATIO = 1.5   # ours may be at most 1.5x the best OpenCV method (mean over NOISY_SEEDS)
+RATIO = {"refined": 1.2, "paper": 1.5}   # ours at most this times the best OpenCV method (mean over NOISY_SEEDS)
 
 
-def _mean_errors(model):
+def _mean_errors(model, method):
     errs = {}
     for seed in NOISY_SEEDS:
         ps = bench.synthetic_poseset(seed, rot_deg=0.2, trans=0.002)
         if model == "axxb":
             T = ps.truth["cam2gripper"]
-            cands = {"ours": solve_handeye_axxb(*ps.motions()).X}
+            cands = {"ours": solve_handeye_axxb(*ps.motions(), method=method, uncertainty=False).X}
             cands.update({m: bench.opencv_hand_eye(ps, c) for m, c in bench.HAND_EYE_METHODS.items()})
             for k, X in cands.items():
                 errs.setdefault(k, []).append((rot_err(X, T), trans_err(X, T)))
         else:
             tX, tY = ps.truth["base2world"], ps.truth["gripper2cam"]
-            r = solve_handeye_axyb(*ps.axyb())
+            r = solve_handeye_axyb(*ps.axyb(), method=method, uncertainty=False)
             cands = {"ours": (r.X, r.Y)}
             cands.update({m: bench.opencv_rwhe(ps, c) for m, c in bench.RWHE_METHODS.items()})
             for k, (X, Y) in cands.items():
@@ -134,14 +140,15 @@ def _mean_errors(model):
     return {k: np.mean(v, axis=0) for k, v in errs.items()}
 
 
+@pytest.mark.parametrize("method", ["refined", "paper"])
 @pytest.mark.parametrize("model", ["axxb", "axyb"])
-def test_noisy_within_factor_of_best_opencv(model):
-    means = _mean_errors(model)
+def test_noisy_within_factor_of_best_opencv(model, method):
+    means = _mean_errors(model, method)
     ours = means.pop("ours")
     best_rot = min(v[0] for v in means.values())
     best_trans = min(v[1] for v in means.values())
-    assert ours[0] <= RATIO * best_rot, (ours, means)
-    assert ours[1] <= RATIO * best_trans, (ours, means)
+    assert ours[0] <= RATIO[method] * best_rot, (ours, means)
+    assert ours[1] <= RATIO[method] * best_trans, (ours, means)
     assert ours[0] < 0.5 and ours[0] > 0      # sanity: noise really entered
 
 
@@ -153,22 +160,30 @@ def _scale(T, s):
     return T
 
 
+@pytest.mark.parametrize("method,tol", [("paper", 1e-12), ("refined", 1e-9)])
 @pytest.mark.parametrize("seed", [21, 22])
-def test_translation_unit_invariance(seed):
+def test_translation_unit_invariance(seed, method, tol):
+    """The paper's method is unit-invariant to rounding; the refinement's weights scale with the
+    translations, so it is invariant up to the optimizer's tolerance."""
     ps = bench.synthetic_poseset(seed, rot_deg=0.3, trans=0.003)
     A, B = ps.motions()
-    r_m = solve_handeye_axxb(A, B)
-    r_mm = solve_handeye_axxb([_scale(a, 1000) for a in A], [_scale(b, 1000) for b in B])
-    assert np.abs(r_mm.X[:3, :3] - r_m.X[:3, :3]).max() < 1e-12
-    assert np.abs(r_mm.X[:3, 3] - 1000 * r_m.X[:3, 3]).max() < 1e-9 * 1000
+    r_m = solve_handeye_axxb(A, B, method=method)
+    r_mm = solve_handeye_axxb([_scale(a, 1000) for a in A], [_scale(b, 1000) for b in B], method=method)
+    assert np.abs(r_mm.X[:3, :3] - r_m.X[:3, :3]).max() < tol
+    assert np.abs(r_mm.X[:3, 3] - 1000 * r_m.X[:3, 3]).max() < 1e3 * tol
     assert abs(r_mm.rotation_rms_deg - r_m.rotation_rms_deg) < 1e-9
     assert abs(r_mm.translation_rms - 1000 * r_m.translation_rms) < 1e-6
     Aa, Ba = ps.axyb()
-    y_m = solve_handeye_axyb(Aa, Ba)
-    y_mm = solve_handeye_axyb([_scale(a, 1000) for a in Aa], [_scale(b, 1000) for b in Ba])
-    assert np.abs(y_mm.Y[:3, :3] - y_m.Y[:3, :3]).max() < 1e-12
-    assert np.abs(y_mm.Y[:3, 3] - 1000 * y_m.Y[:3, 3]).max() < 1e-9 * 1000
-    assert np.abs(y_mm.X[:3, 3] - 1000 * y_m.X[:3, 3]).max() < 1e-9 * 1000
+    y_m = solve_handeye_axyb(Aa, Ba, method=method)
+    y_mm = solve_handeye_axyb([_scale(a, 1000) for a in Aa], [_scale(b, 1000) for b in Ba], method=method)
+    assert np.abs(y_mm.Y[:3, :3] - y_m.Y[:3, :3]).max() < tol
+    assert np.abs(y_mm.Y[:3, 3] - 1000 * y_m.Y[:3, 3]).max() < 1e3 * tol
+    assert np.abs(y_mm.X[:3, 3] - 1000 * y_m.X[:3, 3]).max() < 1e3 * tol
+    if method == "refined":
+        assert y_mm.uncertainty["Y"]["translation_bound"] == pytest.approx(1000 * y_m.uncertainty["Y"]["translation_bound"],
+                                                                           rel=1e-6)
+        assert r_mm.uncertainty["X"]["rotation_bound_deg"] == pytest.approx(r_m.uncertainty["X"]["rotation_bound_deg"],
+                                                                            rel=1e-6)
 
 
 @pytest.mark.parametrize("model", ["axxb", "axyb"])
@@ -321,12 +336,17 @@ def test_tabb_against_published():
     Xp, Zp = ps.truth["base2world"], ps.truth["gripper2cam"]
     pub = np.mean([rotation_angle_deg((a @ Xp)[:3, :3].T @ (Zp @ b)[:3, :3]) for a, b in zip(Aa, Ba)])
     assert abs(pub - 0.3878) < 1e-3
-    r = solve_handeye_axyb(Aa, Ba)
+    r = solve_handeye_axyb(Aa, Ba, method="paper")
     assert rot_err(r.X, Xp) < 0.6 and rot_err(r.Y, Zp) < 0.6
     assert trans_err(r.X, Xp) < 40 and trans_err(r.Y, Zp) < 40
     assert np.mean(r.rotation_residuals_deg) <= pub + 0.05
-    rx = solve_handeye_axxb(*ps.motions())
+    rx = solve_handeye_axxb(*ps.motions(), method="paper")
     assert rot_err(rx.X, ps.truth["cam2gripper"]) < 0.6 and trans_err(rx.X, ps.truth["cam2gripper"]) < 40
+    # the default (refined) minimizes the metric residual: it fits about as well (the published X, Z
+    # come from reprojection errors, not from this model, so the distance to them is no criterion)
+    for paper, default in ((r, solve_handeye_axyb(Aa, Ba)), (rx, solve_handeye_axxb(*ps.motions()))):
+        assert default.rotation_rms_deg <= 1.02 * paper.rotation_rms_deg
+        assert default.translation_rms <= 1.02 * paper.translation_rms
 
 
 @needs_data
@@ -459,3 +479,242 @@ def test_cli_bad_inputs(tmp_path):
             run("--robot", msg_file, "--camera", msg_file)
         except UsageError as error:
             assert "\n" not in str(error)
+
+
+# --- issue #17: the default method, diagnostics and warnings, robust, uncertainty ----------------------
+
+# X (and Y) of the two-stage solver before issue #17 on synthetic_poseset(20240607, n=8, 0.3, 0.003):
+PREVIOUS_AXXB_X = [[-0.980802347006068, 0.1588166247339, -0.113154919537418, 0.027500077942709],
+                   [0.092814403204864, -0.130134120721408, -0.98714264277347, 0.264428871177776],
+                   [-0.171499978615488, -0.978694227188552, 0.11289538078544, 0.059700741540461]]
+PREVIOUS_AXYB_X = [[-0.587987469345532, -0.673400726333707, -0.448109582207158, -0.780928523706566],
+                   [-0.526186363171229, 0.739189854931932, -0.420388236726891, 0.599687803978887],
+                   [0.614327801019353, -0.011393864091911, -0.788968651313715, -1.14091247414382]]
+PREVIOUS_AXYB_Y = [[-0.980802347006068, 0.092814403204865, -0.171499978615487, 0.013512838982506],
+                   [0.158816624733899, -0.130134120721407, -0.978694227188553, 0.08846630574804],
+                   [-0.113154919537419, -0.98714264277347, 0.112895380785439, 0.257093399430163]]
+
+
+def test_paper_method_reproduces_previous_result():
+    ps = bench.synthetic_poseset(20240607, n=8, rot_deg=0.3, trans=0.003)
+    r = solve_handeye_axxb(*ps.motions(), method="paper")
+    assert np.abs(r.X[:3] - np.array(PREVIOUS_AXXB_X)).max() < 1e-12
+    assert r.method == "paper" and r.refinement is None and r.uncertainty is None
+    y = solve_handeye_axyb(*ps.axyb(), method="paper")
+    assert np.abs(y.X[:3] - np.array(PREVIOUS_AXYB_X)).max() < 1e-12
+    assert np.abs(y.Y[:3] - np.array(PREVIOUS_AXYB_Y)).max() < 1e-12
+    # the default starts from exactly that solution and records what it changed
+    d = solve_handeye_axxb(*ps.motions())
+    assert d.method == "refined" and d.refinement["status"] == "converged"
+    assert d.refinement["rotation_change_deg"] == pytest.approx(rot_err(d.X, r.X), abs=1e-9)
+    assert d.refinement["translation_change"] == pytest.approx(trans_err(d.X, r.X), abs=1e-12)
+    assert d.refinement["weighted_cost"]["after"] <= d.refinement["weighted_cost"]["before"]
+    assert d.refinement["rotation_rms_deg"]["before"] == pytest.approx(r.rotation_rms_deg, rel=1e-6)
+    with pytest.raises(ValueError, match="method must be one of refined, paper"):
+        solve_handeye_axxb(*ps.motions(), method="tsai")
+
+
+def test_result_json_is_strict_and_complete():
+    ps = bench.scenario_poseset(3, n=10, corrupt=1)
+    for model in ("axxb", "axyb"):
+        doc = calibrate_handeye(ps.hand, ps.eye, model=model, robust=True).to_json()
+        json.dumps(doc, allow_nan=False)
+        for key in ("method", "refinement", "diagnostics", "warnings", "robust", "uncertainty", "n_used"):
+            assert key in doc
+        diag = doc["diagnostics"]
+        assert {"screw_congruence", "motion", "units", "conditioning", "frame_convention"} <= set(diag)
+        assert diag["conditioning"]["stage2_condition_number"] >= 1
+        assert diag["motion"]["rotation_angle_deg"]["min"] <= diag["motion"]["rotation_angle_deg"]["median"]
+
+
+def _errors_of(model, ps, robust=False):
+    """{method: errors (deg, mm; X then Y)} of the default and of every OpenCV method."""
+    T = ps.truth
+    if model == "axxb":
+        out = {"default": bench.errors(calibrate_handeye(ps.hand, ps.eye, robust=robust, frame_check=False,
+                                                         uncertainty=False).X, T["cam2gripper"], 1000)}
+        out.update({m: bench.errors(bench.opencv_hand_eye(ps, c), T["cam2gripper"], 1000)
+                    for m, c in bench.HAND_EYE_METHODS.items()})
+        return out
+    r = calibrate_handeye(ps.hand, ps.eye, model="axyb", robust=robust, uncertainty=False)
+    out = {"default": bench.errors(r.X, T["base2world"], 1000) + bench.errors(r.Y, T["gripper2cam"], 1000)}
+    for m, c in bench.RWHE_METHODS.items():
+        X, Y = bench.opencv_rwhe(ps, c)
+        out[m] = bench.errors(X, T["base2world"], 1000) + bench.errors(Y, T["gripper2cam"], 1000)
+    return out
+
+
+KINDS = {"noise": {}, "corrupted": {"corrupt": 2}, "parallel axes": {"kind": "parallel"},
+         "small rotations": {"kind": "small"}, "few poses": {"n": 4}, "many poses": {"n": 40}}
+
+
+@pytest.mark.parametrize("kind", list(KINDS))
+@pytest.mark.parametrize("model", ["axxb", "axyb"])
+def test_default_matches_or_beats_opencv(model, kind):
+    """One small seeded scenario of each kind of the benchmark: medians over 10 seeds within 1.2x."""
+    spec = {"n": 20, **KINDS[kind]}
+    runs = [_errors_of(model, bench.scenario_poseset(4200 + s, **spec), robust=kind == "corrupted") for s in range(10)]
+    med = {m: np.median([run[m] for run in runs], axis=0) for m in runs[0]}
+    ours = med.pop("default")
+    best = np.min(np.array(list(med.values())), axis=0)
+    assert np.all(ours <= 1.2 * best), (kind, ours, med)
+
+
+def _scara(noise: bool, seed=5):
+    rng = np.random.default_rng(seed)
+    X, W = bench.random_transform(rng, 0.1), bench.random_transform(rng)
+    hand = [homogeneous(rotation_matrix([0, 0, 1], rng.uniform(-1.5, 1.5)), [*rng.uniform(-0.3, 0.3, 2), 0.2])
+            for _ in range(10)]
+    eye = [invert(X) @ invert(h) @ W for h in hand]
+    if noise:
+        hand = [bench.perturb(rng, h, 0.05, 0.0005) for h in hand]
+        eye = [bench.perturb(rng, e, 0.05, 0.0005) for e in eye]
+    return hand, eye
+
+
+@pytest.mark.parametrize("model", ["axxb", "axyb"])
+def test_degenerate_motion_warnings_name_the_cause(model):
+    def warnings_of(hand, eye):
+        return " | ".join(calibrate_handeye(hand, eye, model=model, uncertainty=False).warnings)
+
+    ps = bench.scenario_poseset(61, n=12, kind="parallel")
+    text = warnings_of(ps.hand, ps.eye)
+    assert "nearly parallel rotation axes: the axes spread" in text and "stage 1 ill-conditioned" in text
+    assert "planar motion" in warnings_of(*_scara(True))
+    ps = bench.scenario_poseset(62, n=12, kind="small")
+    assert "small rotations: median rotation" in warnings_of(ps.hand, ps.eye)
+    rng = np.random.default_rng(63)
+    X, W = bench.random_transform(rng, 0.1), bench.random_transform(rng)
+    hand = [homogeneous(rotation_matrix(rng.standard_normal(3), np.radians(0.3)), rng.uniform(-0.3, 0.3, 3))
+            for _ in range(8)]
+    eye = [bench.perturb(rng, invert(X) @ invert(h) @ W, 0.01, 0.0001) for h in hand]
+    assert "pure translations: no motion rotates more than" in warnings_of(hand, eye)
+    ps = bench.scenario_poseset(64, n=12)
+    assert calibrate_handeye(ps.hand, ps.eye, model=model, uncertainty=False).warnings == ()
+    # exactly planar: an error that names it
+    with pytest.raises(DegenerateMotionError, match="single rotation axis.*planar motion"):
+        calibrate_handeye(*_scara(False), model=model)
+
+
+@pytest.mark.parametrize("model", ["axxb", "axyb"])
+def test_units_and_frame_convention_warnings(model):
+    ps = bench.scenario_poseset(71, n=12)
+    eye_mm = [_scale(e, 1000) for e in ps.eye]
+    r = calibrate_handeye(ps.hand, eye_mm, model=model, uncertainty=False)
+    assert r.diagnostics["units"]["suspect"] and r.diagnostics["units"]["ratio"] == pytest.approx(1000, rel=0.02)
+    assert any(w.startswith("units:") and "in mm and" in w and "in m?" in w for w in r.warnings), r.warnings
+    inverted = [invert(e) for e in ps.eye]
+    r = calibrate_handeye(ps.hand, inverted, model=model, uncertainty=False)
+    assert any(w.startswith("frame convention: with the camera poses") for w in r.warnings), r.warnings
+    frame = check_frame_convention(ps.hand, inverted, model=model)
+    assert frame["suspect"] and frame["best"] in ("camera poses inverted", "robot poses inverted")
+    assert frame["rotation_rms_deg"]["as given"] > 10 * frame["rotation_rms_deg"][frame["best"]]
+    good = check_frame_convention(ps.hand, ps.eye, model=model)
+    assert not good["suspect"] and good["best"] in ("as given", "both inverted")
+
+
+def test_screw_congruence_per_pair_and_warning():
+    ps = bench.scenario_poseset(81, n=12, corrupt=1)
+    bad = ps.truth["corrupted"][0]
+    r = calibrate_handeye(ps.hand, ps.eye, uncertainty=False)
+    sc = r.diagnostics["screw_congruence"]
+    assert len(sc["angle_diff_deg"]) == len(sc["pitch_diff"]) == len(sc["z"]) == 66
+    assert sc["flagged"] and all(bad in pair for pair in sc["flagged"])
+    assert any(w.startswith("screw congruence:") and f"poses [{bad}] fail" in w for w in r.warnings), r.warnings
+
+
+@pytest.mark.parametrize("model", ["axxb", "axyb"])
+def test_robust_recovers_corrupted_poses(model):
+    """2 of 20 camera poses corrupted (bad detections): robust=True rejects exactly those and its
+    answer is the answer without them.  The error against the noise-only error: the benchmark
+    measures it on 30 seeds (within 1.2x: 18 poses instead of 20); on these 6 seeds within 1.5x."""
+    pick = (lambda r: r.X) if model == "axxb" else (lambda r: r.Y)
+    truth_key = "cam2gripper" if model == "axxb" else "gripper2cam"
+    err_robust, err_clean = [], []
+    for seed in range(91, 97):
+        corrupted = bench.scenario_poseset(seed, n=20, corrupt=2)
+        clean = bench.scenario_poseset(seed, n=20)                 # the same noise, no corruption
+        bad = corrupted.truth["corrupted"]
+        r = calibrate_handeye(corrupted.hand, corrupted.eye, model=model, robust=True, uncertainty=False)
+        assert r.robust["rejected_poses"] == bad
+        assert any(w.startswith("robust: rejected") and str(bad[0]) in w for w in r.warnings)
+        keep = [k for k in range(20) if k not in bad]
+        without = calibrate_handeye([corrupted.hand[k] for k in keep], [corrupted.eye[k] for k in keep], model=model,
+                                    uncertainty=False)
+        assert np.abs(pick(r) - pick(without)).max() < 1e-9
+        c = calibrate_handeye(clean.hand, clean.eye, model=model, robust=True, uncertainty=False)
+        assert c.robust["rejected_poses"] == [] and c.warnings == ()
+        T = corrupted.truth[truth_key]
+        err_robust.append(bench.errors(pick(r), T))
+        err_clean.append(bench.errors(pick(c), T))
+        plain = calibrate_handeye(corrupted.hand, corrupted.eye, model=model, uncertainty=False)
+        assert bench.errors(pick(plain), T)[0] > 3 * err_robust[-1][0]
+    ratio = np.median(err_robust, axis=0) / np.median(err_clean, axis=0)
+    assert np.all(ratio <= 1.5), ratio
+
+
+@pytest.mark.parametrize("model", ["axxb", "axyb"])
+def test_uncertainty_fields_are_sane(model):
+    ps = bench.scenario_poseset(101, n=20)
+    r = calibrate_handeye(ps.hand, ps.eye, model=model)
+    u = r.uncertainty
+    assert u["available"] and u["confidence"] == 0.95 and u["clusters"] == 20
+    names = ["X"] if model == "axxb" else ["X", "Y"]
+    for name in names:
+        block = u[name]
+        for key in ("rotation_covariance_deg2", "translation_covariance"):
+            V = np.array(block[key])
+            assert V.shape == (3, 3) and np.allclose(V, V.T) and np.linalg.eigvalsh(V).min() > 0
+        assert 0 < block["rotation_bound_deg"] < 1 and 0 < block["translation_bound"] < 0.01   # 0.1 deg / 1 mm noise
+        assert all(h > 0 for h in block["rotation_halfwidth_deg"] + block["translation_halfwidth"])
+    few = calibrate_handeye(ps.hand[:4], ps.eye[:4], model=model).uncertainty
+    assert few["available"] is False and "at least 5" in few["reason"]
+    assert solve_handeye_axxb(*ps.motions(), method="paper").uncertainty is None
+
+
+def test_uncertainty_coverage_on_seeds():
+    """The 95% regions hold the truth about 95% of the time (the benchmark measures 200 seeds)."""
+    hits = []
+    for seed in range(20):
+        ps = bench.scenario_poseset(900000 + seed, n=20)
+        r = calibrate_handeye(ps.hand, ps.eye, frame_check=False)
+        y = calibrate_handeye(ps.hand, ps.eye, model="axyb")
+        hits.append(region_contains(r.uncertainty, "X", r.X, ps.truth["cam2gripper"])
+                    + region_contains(y.uncertainty, "Y", y.Y, ps.truth["gripper2cam"]))
+    coverage = np.mean(hits, axis=0)
+    assert np.all(coverage >= 0.8), coverage
+
+
+def _poses_json(path, hand, eye):
+    doc = {"R_gripper2base": [h[:3, :3].tolist() for h in hand], "t_gripper2base": [h[:3, 3].tolist() for h in hand],
+           "R_target2cam": [e[:3, :3].tolist() for e in eye], "t_target2cam": [e[:3, 3].tolist() for e in eye]}
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def test_cli_method_robust_and_warnings(tmp_path, capsys):
+    from dqverify.cli.handeye import run as run_handeye
+
+    ps = bench.scenario_poseset(111, n=12, corrupt=1)
+    poses = _poses_json(tmp_path / "poses.json", ps.hand, ps.eye)
+
+    def run(*argv):
+        code = run_handeye(_parser().parse_args(["handeye", "--robot", str(poses), "--camera", str(poses),
+                                                 "--format", "json", *argv]))
+        captured = capsys.readouterr()
+        return code, json.loads(captured.out), captured.err
+
+    code, doc, err = run("--robust")
+    assert code == 0 and doc["method"] == "refined" and doc["robust"] is True
+    assert doc["result"]["robust"]["rejected_poses"] == ps.truth["corrupted"]
+    assert "warning: robust: rejected" in err
+    code, doc, err = run()
+    assert "warning: screw congruence:" in err and doc["result"]["warnings"]
+    code, doc, err = run("--method", "paper", "--model", "axyb")
+    paper = solve_handeye_axyb(*ps.axyb(), method="paper")
+    assert doc["result"]["method"] == "paper" and np.abs(np.array(doc["result"]["Y"]) - paper.Y).max() < 1e-12
+    mm = _poses_json(tmp_path / "mm.json", ps.hand, [_scale(e, 1000) for e in ps.eye])
+    run_handeye(_parser().parse_args(["handeye", "--robot", str(mm), "--camera", str(mm)]))
+    captured = capsys.readouterr()
+    assert "warning: units:" in captured.err and "refinement (converged)" in captured.out
+    assert "95% uncertainty of X" in captured.out
