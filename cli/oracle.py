@@ -31,7 +31,10 @@ import numpy as np
 from dqverify.numeric.oracle import (
     COMPONENTS,
     DIGITS,
+    DEFINITIONS,
     FAMILIES,
+    FAMILY_DOCS,
+    LARGE_SIZES,
     SCHEMA_ID,
     VECTOR_SCHEMA,
     _layout,
@@ -56,13 +59,15 @@ from .files import (
     write_all_atomic,
 )
 
-__all__ = ["add_parser", "run", "export_corpus", "load_corpus", "solve_corpus",
-           "verify_candidate", "SCHEMA_FILE", "CANDIDATE_SCHEMA"]
+__all__ = ["add_parser", "run", "export_corpus", "load_corpus", "solve_corpus", "select_vectors",
+           "verify_candidate", "describe_grade", "corpus_readme", "SCHEMA_FILE", "CANDIDATE_SCHEMA"]
 
 SCHEMA_FILE = "dqverify.vectors-1.schema.json"
 EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
 #: Seeds are 64-bit unsigned integers (numpy's SeedSequence takes non-negative integers).
 MAX_SEED = 2 ** 64 - 1
+#: The largest size ``--large`` accepts (the n = 64 vectors take about a minute and some 100 MB).
+MAX_LARGE = 64
 
 
 # --- files -------------------------------------------------------------------------------------------
@@ -192,7 +197,8 @@ def _stale_files(directory: Path, old: dict | None, written: Sequence[str]) -> l
     return stale
 
 
-def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: int = 0) -> dict:
+def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: int = 0,
+                  large: Sequence[int] = ()) -> dict:
     """Write the corpus to ``directory``; return the manifest.
 
     Everything is computed first; then every file is written to a temporary and all are renamed
@@ -212,7 +218,10 @@ def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: 
     vectors_dir = directory / "vectors"
     if vectors_dir.is_symlink() or (vectors_dir.exists() and not _inside(vectors_dir, directory)):
         raise UsageError(f"{vectors_dir} is a symbolic link; refusing to write through it")
-    vectors = [v for family in families for v in build_family(family, seed)]
+    large = tuple(int(n) for n in large)
+    if any(not 3 <= n <= MAX_LARGE for n in large):
+        raise UsageError(f"--large sizes must lie in 3 .. {MAX_LARGE}; got {', '.join(map(str, large))}")
+    vectors = [v for family in families for v in build_family(family, seed, large)]
     contents: dict[str, bytes] = {}
     for vector in vectors:
         base = f"vectors/{vector['id']}"
@@ -223,7 +232,7 @@ def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: 
     contents["README.md"] = corpus_readme(vectors, seed).encode("utf-8")
     written = list(contents)
     manifest = {"schema": SCHEMA_ID, "kind": "manifest", "generator": "dqverify oracle export", "seed": int(seed),
-                "families": families, "vectors": [v["id"] for v in vectors],
+                "families": families, "large": list(large), "vectors": [v["id"] for v in vectors],
                 "files": [{"path": name, "sha256": hashlib.sha256(data).hexdigest()} for name, data in contents.items()]}
     stale = _stale_files(directory, old, written)
     contents["MANIFEST.json"] = _dumps(manifest).encode("utf-8")
@@ -240,12 +249,59 @@ def export_corpus(directory: Path, families: Sequence[str] | None = None, seed: 
     return manifest
 
 
-def corpus_readme(vectors: list[dict], seed: int) -> str:
+def _example_value(name: str, value: dict, limit: int = 12) -> str:
+    """One value of a worked example: the exact rationals (or decimals), a row per line."""
+    text = value["exact"] if value["exact"] is not None else value["decimal"]
+    where = "exact" if value["exact"] is not None else f"decimal, bound {value['bound']:.2g}"
+    head = f"{name}  ({value['type']}, shape {value['shape']}, {where})"
+    if not value["shape"]:
+        return f"{head}:\n    {text}"
+    rows = text if isinstance(text, list) else [text]
+    lines = [f"    {json.dumps(row, separators=(',', ':'))}" for row in rows[:limit]]
+    if len(rows) > limit:
+        lines.append(f"    ... ({len(rows) - limit} more rows in the file)")
+    return f"{head}:\n" + "\n".join(lines)
 
-    counts: dict[str, int] = {}
+
+def _family_section(family: str, members: list[dict]) -> str:
+    doc = FAMILY_DOCS[family]
+    rows = "\n".join(f"| `{name}` | {kind} | {meaning} |" for name, (kind, meaning) in doc["outputs"].items())
+    example = min(members, key=lambda v: (sum(len(json.dumps(x["exact"] if x["exact"] is not None else x["decimal"]))
+                                               for x in v["outputs"].values()), v["id"]))
+    tol = example["tolerance"]
+    shown = "\n".join(_example_value(k, v) for k, v in example["inputs"].items())
+    answers = "\n".join(_example_value(k, v) for k, v in example["outputs"].items())
+    details = f"\ndetails: {json.dumps(example['details'], separators=(', ', ': '))}" if example.get("details") else ""
+    return f"""### `{family}` ({len(members)} vectors: {', '.join(v['member'] for v in members)})
+
+{doc['problem']}
+
+| output | kind | meaning |
+|---|---|---|
+{rows}
+
+Worked example, `vectors/{example['id']}.json` ({example['description']}). Inputs:
+
+{shown}
+
+Expected outputs:
+
+{answers}
+{details}
+
+Tolerance: `c = {tol['c']:g}`, `cond = {tol['cond']:.6g}`, `cond_power = {tol['cond_power']}`,
+`scale = {tol['scale']:.6g}`, so `absolute = {tol['absolute']:.3g}` (plus each output's `bound`);
+{tol.get('note', '')}.
+"""
+
+
+def corpus_readme(vectors: list[dict], seed: int) -> str:
+    """The README of an exported corpus: enough to write a passing implementation from it alone."""
+    counts: dict[str, list[dict]] = {}
     for v in vectors:
-        counts[v["family"]] = counts.get(v["family"], 0) + 1
-    table = "\n".join(f"| `{f}` | {n} |" for f, n in counts.items())
+        counts.setdefault(v["family"], []).append(v)
+    table = "\n".join(f"| `{f}` | {len(n)} |" for f, n in counts.items())
+    sections = "\n".join(_family_section(f, members) for f, members in counts.items())
     return f"""# dqverify reference vectors (`dqverify.vectors/1`)
 
 Generated by `dqverify oracle export` with seed {seed}. Every file is listed with its SHA-256 in
@@ -255,14 +311,20 @@ Generated by `dqverify oracle export` with seed {seed}. Every file is listed wit
 |---|---|
 {table}
 
+## Definitions
+
+{DEFINITIONS}
 ## One vector: `vectors/<id>.json` (same data in `<id>.mat` and `<id>.npz`)
 
 - `inputs` and `outputs` map names to values. A value has `type` (`dq`, `q`, `real` or `int`),
   `shape`, `exact`, `decimal` and `bound`.
 - `dq` and `q` values are lists of rows; each entry is a list of the 8 (or 4) components in the
-  order {COMPONENTS} (a quaternion uses the first four).
+  order {COMPONENTS} (a quaternion uses the first four). `shape` is `[m, n]` (rows, columns);
+  `real` values are plain nested lists of that `shape`; `int` values are one integer.
 - `exact` holds exact rationals as strings `"p/q"` (or `"p"` for integers). Every input is exact.
-  An output has `exact: null` only when it is irrational (the residual norm, a square root).
+  An output has `exact: null` when it is irrational (a norm: a square root) or when its exact
+  denominators would run to thousands of digits (the larger axyb vectors); `decimal` is then the
+  midpoint of a certified enclosure.
 - `decimal` holds the value correctly rounded to {DIGITS} significant digits (half-even).
 - `bound` is a certified upper bound on `|decimal - true value|` over the entries: the decimal
   rounding for exact values, and the ball radius plus the rounding for values enclosed with ball
@@ -271,20 +333,27 @@ Generated by `dqverify oracle export` with seed {seed}. Every file is listed wit
   `tolerance = c * cond**cond_power * unit_roundoff * scale + bound`, with `unit_roundoff = 2**-52`
   and the error `max |candidate - reference|` over every entry and component of an output. `cond` is
   `sigma_max / sigma_min_nonzero` of the real system matrix (exact rank, singular values in mpmath at
-  30 digits); `note` says which matrix. `absolute` is the first term, precomputed. Integer outputs
-  (ranks) must be equal.
+  30 digits); `note` says which matrix. `absolute` is the first term, precomputed. `c` grows with
+  the size for the larger vectors (`c = 64 n`: what float64 can be expected to reach). Integer
+  outputs (ranks) must be equal.
+- `details` holds facts about the vector that are not graded (`consistent`, ranks, and for
+  inconsistent axyb vectors `residual_FR_squared`, the exact square of `residual_FR`).
 
 In `.mat` and `.npz`, a value `N` is a float64 array: shape (8, m, n) or (4, m, n) for dual
 quaternion and quaternion matrices (component first), the plain shape for real values. `N_exact` and
 `N_decimal` hold the strings (MATLAB cell arrays in `.mat`) in the same shape, and `N_bound` the bound.
 
+## The families
+
+{sections}
 ## Grading another implementation
 
 Write a directory with one `<id>.json` per vector, `{{"outputs": {{"X": [[[...8 numbers...], ...], ...]}}}}`
-(the JSON layout above; numbers or numeric strings), or one `<id>.mat` per vector with variables named
-like the outputs in the (8, m, n) layout, then run
+(the JSON layout above, every output of the vector by its name; numbers or numeric strings), or one
+`<id>.mat` per vector with variables named like the outputs in the (8, m, n) layout, then run
 
     dqverify oracle verify DIR CANDIDATE     # exit 0 all pass, 1 some fail, 2 unreadable input
+    dqverify oracle verify DIR CANDIDATE --families axyb,axyb-hermitian --vectors dqsys-system-01
     dqverify oracle solve DIR OUT            # dqverify's own float64 answers, as a candidate
 
 ## Reading a vector
@@ -394,32 +463,66 @@ def _candidate_answers(candidate: Path, vector: dict) -> dict[str, np.ndarray] |
 
 
 # --- verify -------------------------------------------------------------------------------------------
-def verify_candidate(directory: Path, candidate: Path, out: TextIO | None = None) -> int:
-    """Grade ``candidate`` against the corpus in ``directory``; print one line per vector and a verdict."""
+def select_vectors(vectors: list[dict], families: Sequence[str] | None = None,
+                   ids: Sequence[str] | None = None) -> list[dict]:
+    """The vectors of ``families`` and/or with ``ids`` (both: the union); all when neither is given.
+    An unknown family or id, or an empty selection, is a UsageError."""
+    if not families and not ids:
+        return list(vectors)
+    present_families = {v["family"] for v in vectors}
+    present_ids = {v["id"] for v in vectors}
+    unknown = [f for f in families or () if f not in present_families]
+    if unknown:
+        raise UsageError(f"the corpus has no famil{'y' if len(unknown) == 1 else 'ies'} {', '.join(unknown)[:200]}; "
+                         f"it has {', '.join(sorted(present_families))}")
+    missing = [i for i in ids or () if i not in present_ids]
+    if missing:
+        raise UsageError(f"the corpus has no vector {', '.join(missing)[:200]}")
+    wanted_f, wanted_i = set(families or ()), set(ids or ())
+    return [v for v in vectors if v["family"] in wanted_f or v["id"] in wanted_i]
+
+
+def describe_grade(grade: dict) -> str:
+    """``X err 1e-15 <= tol 2e-12; Y ...``: one vector's grade in one line."""
+    parts = []
+    for name, r in grade["outputs"].items():
+        if r.get("missing"):
+            parts.append(f"{name} missing")
+        else:
+            parts.append(f"{name} err {r['error']:.3g} {'<=' if r['passed'] else '>'} tol {r['tolerance']:.3g}")
+    return "; ".join(parts)
+
+
+def verify_candidate(directory: Path, candidate: Path, out: TextIO | None = None,
+                     families: Sequence[str] | None = None, ids: Sequence[str] | None = None) -> int:
+    """Grade ``candidate`` against the corpus in ``directory`` (only the selected ``families`` /
+    vector ``ids`` when given); print one line per vector, a summary per family and a verdict."""
 
     out = sys.stdout if out is None else out
 
     _, vectors = load_corpus(directory)
+    vectors = select_vectors(vectors, families, ids)
     candidate = Path(candidate)
     if not candidate.is_dir():
         raise UsageError(f"candidate directory {candidate} does not exist")
     loaded = [(vector, _candidate_answers(candidate, vector)) for vector in vectors]   # all input errors first
     failed = []
+    per_family: dict[str, list[int]] = {}
     for vector, answers in loaded:
+        tally = per_family.setdefault(vector["family"], [0, 0])
+        tally[1] += 1
         if answers is None:
             failed.append(vector["id"])
             print(f"[FAIL] {vector['id']}: no candidate file ({vector['id']}.json or .mat)", file=out)
             continue
         grade = grade_vector(vector, answers)
-        parts = []
-        for name, r in grade["outputs"].items():
-            if r.get("missing"):
-                parts.append(f"{name} missing")
-            else:
-                parts.append(f"{name} err {r['error']:.3g} {'<=' if r['passed'] else '>'} tol {r['tolerance']:.3g}")
-        if not grade["passed"]:
+        if grade["passed"]:
+            tally[0] += 1
+        else:
             failed.append(vector["id"])
-        print(f"[{'pass' if grade['passed'] else 'FAIL'}] {vector['id']}: {'; '.join(parts)}", file=out)
+        print(f"[{'pass' if grade['passed'] else 'FAIL'}] {vector['id']}: {describe_grade(grade)}", file=out)
+    for family, (passed, count) in per_family.items():
+        print(f"family {family}: {passed} of {count} passed", file=out)
     total = len(vectors)
     if failed:
         print(f"verdict: FAIL ({len(failed)} of {total} vectors failed: {', '.join(failed)})", file=out)
@@ -455,6 +558,36 @@ def solve_corpus(directory: Path, out_dir: Path) -> list[str]:
     return [str(path) for path in files]
 
 
+# --- peers ---------------------------------------------------------------------------------------------
+def peers_command(directory: Path, names: Sequence[str] | None, families: Sequence[str] | None,
+                  ids: Sequence[str] | None, output: Path | None, out: TextIO | None = None) -> int:
+    """Grade the public implementations of :mod:`dqverify.cli.oracle_peers`; print (and write) the table."""
+    from .oracle_peers import PEERS, grade_peers, table_markdown
+
+    out = sys.stdout if out is None else out
+    unknown = [n for n in names or () if n not in {p.name for p in PEERS}]
+    if unknown:
+        raise UsageError(f"unknown peer {', '.join(unknown)[:200]}; peers: {', '.join(p.name for p in PEERS)}")
+    if output is not None:
+        refuse_overwrite([("--output", Path(output))], [("corpus DIR", Path(directory))], directories=True)
+    _, vectors = load_corpus(directory)
+    vectors = select_vectors(vectors, families, ids)
+    if output is not None:
+        check_output_dir(Path(output).parent if str(Path(output).parent) else Path("."))
+    rows, missing = grade_peers(vectors, list(names) if names else None)
+    for line in missing:
+        print(line, file=out)
+    table = table_markdown(rows)
+    print(table, end="", file=out)
+    if output is not None:
+        section = ("## Peer implementations graded by the oracle\n\n"
+                   "Generated by `dqverify oracle peers`. A failing vector is a finding about the peer; "
+                   "a convention difference is labelled as such.\n\n" + "\n".join(missing)
+                   + ("\n\n" if missing else "") + table)
+        write_all_atomic({Path(output): section})
+    return EXIT_OK
+
+
 # --- command line -------------------------------------------------------------------------------------
 _EPILOG = """\
 exit codes:
@@ -479,14 +612,34 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     export.add_argument("--families", nargs="+", metavar="F", default=None,
                         help=f"families to export (default all): {', '.join(FAMILIES)}; commas also separate")
     export.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the random instances (default 0)")
+    export.add_argument("--large", nargs="?", const=",".join(map(str, LARGE_SIZES)), default=None, metavar="N,...",
+                        help="also write the larger axyb and axyb-hermitian vectors of these sizes "
+                             f"(default {','.join(map(str, LARGE_SIZES))}; slow: about a minute for n = 64)")
     verify = sub.add_parser("verify", help="grade CANDIDATE's answers against the corpus in DIR",
                             formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
     verify.add_argument("directory", metavar="DIR", type=Path)
     verify.add_argument("candidate", metavar="CANDIDATE", type=Path)
+    verify.add_argument("--families", nargs="+", metavar="F", default=None,
+                        help="grade only these families (commas also separate)")
+    verify.add_argument("--vectors", nargs="+", metavar="ID", default=None,
+                        help="grade only these vectors (commas also separate; with --families: both)")
+    peers = sub.add_parser("peers", help="grade public implementations (quatica, DQ Robotics, OpenCV) on DIR",
+                           formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EPILOG)
+    peers.add_argument("directory", metavar="DIR", type=Path)
+    peers.add_argument("--peers", nargs="+", metavar="NAME", default=None,
+                       help="only these adapters (commas also separate); default all")
+    peers.add_argument("--families", nargs="+", metavar="F", default=None, help="only these families")
+    peers.add_argument("--vectors", nargs="+", metavar="ID", default=None, help="only these vectors")
+    peers.add_argument("--output", type=Path, default=None, metavar="FILE",
+                       help="also write the table as a Markdown report section to FILE")
     solve = sub.add_parser("solve", help="write dqverify's own float64 answers for DIR to OUT (a candidate)")
     solve.add_argument("directory", metavar="DIR", type=Path)
     solve.add_argument("out", metavar="OUT", type=Path)
     return oracle
+
+
+def _split(items: Sequence[str] | None) -> list[str] | None:
+    return [x.strip() for item in items for x in item.split(",") if x.strip()] if items else None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -496,11 +649,20 @@ def run(args: argparse.Namespace) -> int:
         families = None
         if args.families:
             families = [f for item in args.families for f in item.split(",") if f]
-        manifest = export_corpus(args.directory, families, args.seed)
+        large = ()
+        if args.large is not None:
+            try:
+                large = tuple(int(n) for n in args.large.split(",") if n.strip())
+            except ValueError:
+                raise UsageError(f"--large takes sizes like 16,32,64; got {args.large[:80]!r}") from None
+        manifest = export_corpus(args.directory, families, args.seed, large)
         print(f"wrote {len(manifest['vectors'])} vectors ({len(manifest['files'])} files) to {args.directory}")
         return EXIT_OK
     if action == "verify":
-        return verify_candidate(args.directory, args.candidate)
+        return verify_candidate(args.directory, args.candidate, families=_split(args.families), ids=_split(args.vectors))
+    if action == "peers":
+        return peers_command(args.directory, _split(args.peers), _split(args.families), _split(args.vectors),
+                             args.output)
     if action == "solve":
         written = solve_corpus(args.directory, args.out)
         print(f"wrote {len(written)} candidate files to {args.out}")

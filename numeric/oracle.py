@@ -37,7 +37,7 @@ from .tiers import EXACT, FLOAT64, ball_tier, to_fraction
 __all__ = [
     "SCHEMA_ID", "COMPONENTS", "DIGITS", "UNIT_ROUNDOFF", "FAMILIES", "VECTOR_SCHEMA",
     "build_corpus", "build_family", "float64_answers", "reference_array", "decode_value",
-    "grade_vector", "frac_str", "decimal_str",
+    "grade_vector", "frac_str", "decimal_str", "DEFINITIONS", "FAMILY_DOCS", "LARGE_SIZES",
 ]
 
 SCHEMA_ID = VECTORS_SCHEMA
@@ -46,6 +46,114 @@ DIGITS = 50
 UNIT_ROUNDOFF = FLOAT64.eps
 FAMILIES = ("axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig", "handeye")
 _NCOMP = {"dq": 8, "q": 4}
+
+
+# --- what every family computes: the corpus README is written from these (issue #18) -----------------
+#: The definitions a stranger needs to compute every output from the inputs alone.  The corpus
+#: README prints them; ``tests/test_oracle_readme.py`` builds a passing candidate from them.
+DEFINITIONS = """\
+- **Quaternions.** `q = q0 + q1 i + q2 j + q3 k` with `i^2 = j^2 = k^2 = ijk = -1`, so
+  `ij = k = -ji`, `jk = i = -kj`, `ki = j = -ik`. Products do not commute.
+  The conjugate is `conj(q) = q0 - q1 i - q2 j - q3 k`.
+- **Dual quaternions.** `p = st + I eps` with quaternions `st` (standard part) and `I` (dual part),
+  `eps^2 = 0` and `eps` commuting with everything: `(a + b eps)(c + d eps) = ac + (ad + bc) eps`.
+  The conjugate is `conj(st) + conj(I) eps` (both parts conjugated). Components are stored in the
+  order `[st.1, st.i, st.j, st.k, I.1, I.i, I.j, I.k]`; a quaternion (`type` `q`) has the first four.
+- **Matrices.** `(XZ)_ij = sum_k X_ik Z_kj`, keeping the order of every factor. `X^H` is the
+  conjugate transpose: `(X^H)_ij = conj(X_ji)`. X is **Hermitian** when `X^H = X` (then the
+  diagonal entries have only the components `st.1` and `I.1`).
+- **The F^R-norm.** `||X||_FR = sqrt(||X_st||_F^2 + ||X_I||_F^2)`: the square root of the sum of
+  the squares of all 8 real components of all entries (paper axyb, Section 2.1). For a quaternion
+  matrix it is the ordinary Frobenius norm of its 4 components.
+- **Real representation.** `R(Q)` of an m x n quaternion matrix `Q = Q0 + Q1 i + Q2 j + Q3 k` is the
+  4m x 4n real block matrix
+  `[[Q0, -Q1, -Q2, -Q3], [Q1, Q0, -Q3, Q2], [Q2, Q3, Q0, -Q1], [Q3, -Q2, Q1, Q0]]`
+  (blocks m x n; `R(QZ) = R(Q) R(Z)` and `R(Q^H) = R(Q)^T`).
+  `psi(X) = [[R(X_st), 0], [R(X_I), R(X_st)]]` (8m x 8n, paper axyb, Definition 2.1) and
+  `psi_c(X)` is its first block column: the 8 components stacked, `[X_st.1; X_st.i; ...; X_I.k]`
+  (8m x n).
+- **Minimal-norm least squares.** Every linear problem below is a real linear system `M z = c` in
+  the real components of its unknowns. Its answer is `z = M^+ c`: among the `z` that minimize
+  `||M z - c||_2` (all of them solve it when the system is consistent) the one of least
+  `||z||_2`. For matrix unknowns `||z||_2^2` is the sum of their squared F^R-norms, so the answer
+  is the least-squares solution of minimal F^R-norm. Build `M` column by column by applying the
+  map to each unit unknown, and solve with any SVD-based pseudoinverse.
+"""
+
+#: family -> the problem and, per output, ``(kind, meaning)``; ``kind`` says whether an output is
+#: a matrix, a norm (not squared), an integer or a list of eigenvalues.
+FAMILY_DOCS: dict[str, dict] = {
+    "axyb": {
+        "problem": "Given dual quaternion matrices A (m x n), B (n x p) and C (m x p), find X (n x p) and "
+                   "Y (m x n) that minimize `||AX - YB - C||_FR` and, among those, minimize "
+                   "`||X||_FR^2 + ||Y||_FR^2` (paper axyb, Theorem 3.5 with corrected signs). The unknown "
+                   "vector is `z = (every component of X; every component of Y)` and `M z` lists the "
+                   "components of `AX - YB`. `details.consistent` says whether `AX - YB = C` is solvable.",
+        "outputs": {"X": ("matrix", "dual quaternion n x p: the minimal-norm (least-squares) X"),
+                    "Y": ("matrix", "dual quaternion m x n: the minimal-norm (least-squares) Y"),
+                    "residual_FR": ("norm", "only in inconsistent vectors: `||AX - YB - C||_FR` at the answer, "
+                                            "the norm itself, NOT its square (a square root, so `exact` is null; "
+                                            "`details.residual_FR_squared` holds the exact square)")},
+    },
+    "axyb-hermitian": {
+        "problem": "As `axyb` with A, B, C square (n x n) and X, Y restricted to Hermitian matrices: minimize "
+                   "`||AX - YB - C||_FR` over Hermitian X and Y, then `||X||_FR^2 + ||Y||_FR^2` (paper axyb, "
+                   "Theorem 3.6, corrected). Brute force: with the orthogonal projection "
+                   "`herm(X) = (X + X^H) / 2`, the map `z -> AX' - Y'B` with `X' = herm(X)`, `Y' = herm(Y)` "
+                   "has matrix `M P`; the answer is `herm` of `(M P)^+ c` (equal to it).",
+        "outputs": {"X": ("matrix", "Hermitian dual quaternion n x n"),
+                    "Y": ("matrix", "Hermitian dual quaternion n x n"),
+                    "residual_FR": ("norm", "only in inconsistent vectors: `||AX - YB - C||_FR` (the norm, not "
+                                            "its square)")},
+    },
+    "dqsys": {
+        "problem": "The system `AX = B, XC = D` (either equation may be absent: the inputs say which). A is "
+                   "m x n, B m x k, C k x q, D n x q, the unknown X n x k. Minimize "
+                   "`||AX - B||_FR^2 + ||XC - D||_FR^2`, then `||X||_FR` (paper dqsys): `M z` stacks the "
+                   "components of `AX` and then of `XC`.",
+        "outputs": {"X": ("matrix", "dual quaternion n x k: the minimal-norm (least-squares) solution")},
+    },
+    "products": {
+        "problem": "Exact products and representations of X and Z (no solving; `type` `q` inputs are "
+                   "quaternion matrices).",
+        "outputs": {"XZ": ("matrix", "the product XZ (same type as X)"),
+                    "XH": ("matrix", "the conjugate transpose X^H"),
+                    "psi_X": ("matrix", "dual quaternion X only: psi(X), real 8m x 8n"),
+                    "psi_c_X": ("matrix", "dual quaternion X only: psi_c(X), real 8m x n"),
+                    "R_X": ("matrix", "quaternion X only: R(X), real 4m x 4n")},
+    },
+    "qrank-pinv": {
+        "problem": "A quaternion matrix A (m x n). Its rank is `rank(R(A)) / 4` (R(A) has rank 4 r for "
+                   "quaternion rank r). Its Moore-Penrose inverse A^+ (n x m) is the unique quaternion "
+                   "matrix with `A A^+ A = A`, `A^+ A A^+ = A^+`, `(A A^+)^H = A A^+`, `(A^+ A)^H = A^+ A`; "
+                   "`R(A^+) = R(A)^+`, so its 4 components are the first block column of `R(A)^+`.",
+        "outputs": {"rank": ("integer", "the quaternion rank r (must be equal)"),
+                    "pinv": ("matrix", "A^+, quaternion n x m")},
+    },
+    "dq-eig": {
+        "problem": "A Hermitian dual quaternion matrix `A = A_st + A_I eps` (n x n) has n dual-number "
+                   "eigenvalues `lambda + lambda_d eps` (paper sdqo, Theorem 2.1): the standard parts are "
+                   "the eigenvalues of the quaternion Hermitian matrix A_st (real, each counted once per "
+                   "quaternion eigenvector); for each distinct standard eigenvalue with orthonormal "
+                   "quaternion eigenvectors U (n x k), the dual parts are the k eigenvalues of the Hermitian "
+                   "`U^H A_I U`. In real terms: `R(A_st)` is symmetric and has each standard eigenvalue 4 "
+                   "times; with Q an orthonormal basis (4n x 4k) of its eigenspace for one eigenvalue, "
+                   "`Q^T R(A_I) Q` has each dual part 4 times. Order: descending by standard part, ties "
+                   "descending by dual part.",
+        "outputs": {"eigenvalues": ("list", "real 2 x n: row 0 the standard parts, row 1 the dual parts, "
+                                            "column c the c-th eigenvalue in that order")},
+    },
+    "handeye": {
+        "problem": "Noise-free hand-eye data: `A` and `B` are stacks (k x 4 x 4) of homogeneous rigid "
+                   "transforms `[[R, t], [0 0 0 1]]`. Operation `handeye-axxb`: find the rigid X with "
+                   "`A_i X = X B_i` for every i. Operation `handeye-axyb`: find rigid X and Y with "
+                   "`A_i X = Y B_i`. The data are exact, so X (and Y) are unique: the null space of the "
+                   "stacked linear equations in the entries of X (and Y), scaled so that the bottom-right "
+                   "entry is 1.",
+        "outputs": {"X": ("matrix", "4 x 4 homogeneous transform"),
+                    "Y": ("matrix", "`handeye-axyb` only: 4 x 4 homogeneous transform")},
+    },
+}
 
 
 # --- numbers ---------------------------------------------------------------------------------------
@@ -124,6 +232,22 @@ def encode_ball(value: Any) -> dict:
     bound = rad + abs(Fraction(d) - mid)
     return {"type": "real", "shape": [], "exact": None, "decimal": d, "bound": _upper_float(bound),
             "bound_basis": "ball arithmetic (python-flint arb, 200 bits): radius plus decimal rounding"}
+
+
+def _encode_ball_matrix(M) -> dict:
+    """A dual quaternion matrix of balls (``arb``): decimals of the midpoints, no exact value;
+    the bound is the largest radius plus the decimal rounding."""
+    laid = _layout("dq", np.asarray(M.data, dtype=object))
+    decimals = np.empty(laid.shape, dtype=object)
+    bound = Fraction(0)
+    for index, value in np.ndenumerate(laid):
+        mid = to_fraction(value)
+        d = decimal_str(mid)
+        decimals[index] = d
+        bound = max(bound, to_fraction(value.rad()) + abs(Fraction(d) - mid))
+    return {"type": "dq", "shape": list(M.shape), "exact": None, "decimal": decimals.tolist(),
+            "bound": _upper_float(bound),
+            "bound_basis": "ball arithmetic (python-flint arb, 200 bits): largest radius plus decimal rounding"}
 
 
 def encode_int(value: int) -> dict:
@@ -417,6 +541,17 @@ def _family_products(rng) -> list[dict]:
     return out
 
 
+def _scaled_unitary(rng, sigma: list[Fraction]) -> QMatrix:
+    """``U diag(sigma) V^H`` with exact rational unitary U, V (one quaternion Householder reflector each)."""
+    n = len(sigma)
+    data = np.asarray(QMatrix.zeros(n, n, EXACT).data).copy()
+    for i, s in enumerate(sigma):
+        data[0, i, i] = EXACT.scalar(s)
+    M = DQMatrix.from_parts(QMatrix(data, EXACT), QMatrix.zeros(n, n, EXACT))
+    M = _unitary_sandwich([_householder(rng, n)], M, [_householder(rng, n)])
+    return M.standard
+
+
 def _family_qrank(rng) -> list[dict]:
     from .qlinalg import quaternion_pinv, quaternion_rank
 
@@ -426,6 +561,10 @@ def _family_qrank(rng) -> list[dict]:
              ("rankdef-01", "3 x 3 of rank 2 (F G)", _lowrank(rng, 3, 3, 2, QMatrix)),
              ("ill-01", "3 x 3 nearly rank 2: F G + 1e-3 E", _lowrank(rng, 3, 3, 2, QMatrix)
               + _rand(rng, 3, 3, QMatrix, 1).scale(_small(3)))]
+    cases += [("rankdef-02", "4 x 3 of rank 1 (F G)", _lowrank(rng, 4, 3, 1, QMatrix)),
+              ("cond1e12-01", "3 x 3, well scaled, singular values 1, 1/2, 1e-12 (exact unitary factors): "
+                              "full rank, cond 1e12", _scaled_unitary(rng, [Fraction(1), Fraction(1, 2),
+                                                                            Fraction(1, 10 ** 12)]))]
     for member, text, A in cases:
         rank = quaternion_rank(A)
         P = quaternion_pinv(A)
@@ -524,22 +663,220 @@ def _family_handeye(rng) -> list[dict]:
     return out
 
 
+# --- larger vectors (issue #18): exact answers by an exact unitary change of coordinates ------------
+#: Sizes of the larger axyb vectors written by ``oracle export --large``.
+LARGE_SIZES = (16, 32, 64)
+
+
+def _householder(rng, n: int):
+    """``(v, s)`` of the exact quaternion Householder reflector ``H = I - 2 v v^H / s`` (``s = v^H v``)."""
+    while True:
+        v = QMatrix.random_integer(n, 1, rng, EXACT, 2)
+        s = sum(to_fraction(x) ** 2 for x in np.asarray(v.data).reshape(-1))
+        if s:
+            return DQMatrix.from_parts(v, QMatrix.zeros(n, 1, EXACT)), s
+
+
+def _reflect_left(H, X: DQMatrix) -> DQMatrix:
+    v, s = H
+    return X - (v @ (v.H @ X)).scale(Fraction(2) / s)
+
+
+def _reflect_right(X: DQMatrix, H) -> DQMatrix:
+    v, s = H
+    return X - ((X @ v) @ v.H).scale(Fraction(2) / s)
+
+
+def _unitary_sandwich(left: tuple, M: DQMatrix, right_h: tuple) -> DQMatrix:
+    """``(H_1 ... H_k) M (G_1 ... G_l)^H`` for reflectors ``left = (H_1, ..)``, ``right_h = (G_1, ..)``."""
+    for H in reversed(left):
+        M = _reflect_left(H, M)
+    for G in reversed(right_h):             # (G_1 G_2)^H = G_2 G_1: G_1 is applied last
+        M = _reflect_right(M, G)
+    return M
+
+
+def _int_scalar_dq(rng) -> np.ndarray:
+    """A dual quaternion scalar with small integer components and a standard part of norm >= 1."""
+    while True:
+        q = rng.integers(-3, 4, size=8)
+        if np.any(q[:4]):
+            return q
+
+
+def _left_matrix(a: np.ndarray) -> np.ndarray:
+    """8 x 8 integer matrix of ``x -> a x`` on the components of dual quaternion scalars."""
+    A = DQMatrix(EXACT.asarray(np.asarray(a, dtype=object).reshape(8, 1, 1)), EXACT)
+    return np.array([[int(to_fraction(v)) for v in row] for row in A.psi()], dtype=np.int64)
+
+
+def _right_matrix(b: np.ndarray) -> np.ndarray:
+    """8 x 8 integer matrix of ``y -> y b``."""
+    B = DQMatrix(EXACT.asarray(np.asarray(b, dtype=object).reshape(8, 1, 1)), EXACT)
+    out = np.zeros((8, 8), dtype=np.int64)
+    for k in range(8):
+        e = np.zeros((8, 1, 1), dtype=object)
+        e[k, 0, 0] = 1
+        y = DQMatrix(EXACT.asarray(e), EXACT) @ B
+        out[:, k] = [int(to_fraction(v)) for v in np.asarray(y.data).reshape(-1)]
+    return out
+
+
+def _min_norm_exact(M: np.ndarray, c: np.ndarray) -> list:
+    """``M^+ c`` over Q for a small integer matrix ``M`` (full row rank: ``M^T (M M^T)^-1 c``)."""
+    import flint
+
+    Mz = flint.fmpz_mat([[int(x) for x in row] for row in M])
+    if Mz.rank() == M.shape[0]:
+        w = flint.fmpq_mat(Mz * Mz.transpose()).solve(flint.fmpq_mat([[EXACT.scalar(x)] for x in c]))
+        z = flint.fmpq_mat(Mz.transpose()) * w
+        return [z[i, 0] for i in range(M.shape[1])]
+    z = EXACT.matmul(EXACT.pinv(EXACT.asarray(M.astype(object))), EXACT.asarray(np.asarray(c, object).reshape(-1, 1)))
+    return list(np.asarray(z).reshape(-1))
+
+
+def _large_tolerance(n: int, cond: float, scale: float) -> dict:
+    # What float64 can be expected to reach grows with the size: c = 64 n (the 2 x 2 vectors use
+    # c = 512); a backward-stable solver's error is about n * cond * u * scale.
+    return _tolerance(64 * n, cond, 1, scale,
+                      f"size-stratified: c = 64 n for n = {n}; cond of [U V] (P) from the exactly decoupled "
+                      "8 x 16 (16 x 16 Hermitian) blocks, computed in float64")
+
+
+def _large_axyb(rng, n: int) -> dict:
+    """``A = U_A D_A V_A^H``, ``B = U_B D_B V_B^H`` with exact rational unitary ``U, V`` (two quaternion
+    Householder reflectors each) and diagonal dual quaternion ``D``: in the coordinates
+    ``X~ = V_A^H X V_B``, ``Y~ = U_A^H Y U_B`` the system splits into n^2 independent 8 x 16 systems
+    ``a_i X~_ij - Y~_ij b_j = C~_ij``, each solved exactly (minimal norm) over Q.  Unitary maps keep the
+    F^R-norm, so the minimal-norm answer maps back exactly."""
+    UA, VA, UB, VB = ([_householder(rng, n), _householder(rng, n)] for _ in range(4))
+    a = [_int_scalar_dq(rng) for _ in range(n)]
+    b = [_int_scalar_dq(rng) for _ in range(n)]
+    DA, DB = (DQMatrix.zeros(n, n, EXACT) for _ in range(2))
+    da, db = np.asarray(DA.data).copy(), np.asarray(DB.data).copy()
+    for i in range(n):
+        da[:, i, i] = EXACT.asarray(a[i].astype(object))
+        db[:, i, i] = EXACT.asarray(b[i].astype(object))
+    DA, DB = DQMatrix(da, EXACT), DQMatrix(db, EXACT)
+    Ct = DQMatrix.random_integer(n, n, rng, EXACT, 3)
+    L = [_left_matrix(x) for x in a]
+    R = [_right_matrix(x) for x in b]
+    Xt, Yt = np.empty((8, n, n), dtype=object), np.empty((8, n, n), dtype=object)
+    blocks = np.empty((n * n, 8, 16))
+    ctd = np.asarray(Ct.data)
+    for i in range(n):
+        for j in range(n):
+            M = np.hstack([L[i], -R[j]])
+            blocks[i * n + j] = M
+            z = _min_norm_exact(M, ctd[:, i, j])
+            Xt[:, i, j], Yt[:, i, j] = z[:8], z[8:]
+    sigma = np.linalg.svd(blocks, compute_uv=False)
+    cond = float(sigma.max() / sigma[sigma > 1e-12 * sigma.max()].min())
+    A = _unitary_sandwich(UA, DA, VA)
+    B = _unitary_sandwich(UB, DB, VB)
+    C = _unitary_sandwich(UA, Ct, VB)
+    # X~, Y~ are exact, but their n^2 denominators differ, so X = V_A X~ V_B^H would carry their lcm
+    # (thousands of digits): X and Y are enclosed with ball arithmetic instead (exact: null).
+    ball = ball_tier(200)
+    to_ball = lambda H: (H[0].to_tier(ball), H[1])                     # noqa: E731
+    X = _unitary_sandwich([to_ball(H) for H in VA], DQMatrix(ball.asarray(Xt), ball), [to_ball(H) for H in VB])
+    Y = _unitary_sandwich([to_ball(H) for H in UA], DQMatrix(ball.asarray(Yt), ball), [to_ball(H) for H in UB])
+    w = DQMatrix.random_integer(n, 1, rng, EXACT, 3)                  # Freivalds: A (X w) - Y (B w) - C w = 0
+    Ab, Bb, Cb, wb = (M.to_tier(ball) for M in (A, B, C, w))
+    check = (Ab @ (X @ wb) - Y @ (Bb @ wb) - Cb @ wb).data
+    if not all(v.contains(0) for v in np.asarray(check).reshape(-1)):  # pragma: no cover - generator invariant
+        raise ArithmeticError(f"axyb n{n}: the enclosed answer does not solve the system")
+    outputs = {"X": _encode_ball_matrix(X), "Y": _encode_ball_matrix(Y)}
+    return _vector("axyb", f"axyb-n{n}-01", f"n{n}-01", "axyb",
+                   f"AX - YB = C, minimal F^R-norm solution, {n} x {n} dense dual quaternion matrices, "
+                   "well-conditioned and consistent (exact answer: exact unitary change of coordinates)",
+                   {"A": _dq(A), "B": _dq(B), "C": _dq(C)}, outputs,
+                   _large_tolerance(n, cond, _scale(*outputs.values(), _dq(C))),
+                   {"consistent": True, "size": n, "system_shape": [8 * n * n, 16 * n * n],
+                    "certified_by": "X~, Y~ exact over Q (python-flint fmpq) in the decoupled coordinates, minimal "
+                                    "by the exact orthogonal decoupling; X, Y enclosed by ball arithmetic (arb, 200 "
+                                    "bits); A (X w) - Y (B w) = C w checked in ball arithmetic for a random w"})
+
+
+def _large_axyb_hermitian(rng, n: int) -> dict:
+    """``A = U D_A V^H``, ``B = U D_B V^H``: Hermitian X, Y map to Hermitian ``X~ = V^H X V``,
+    ``Y~ = U^H Y U``, and the system splits into blocks {(i, j), (j, i)} (16 x 16) and {(i, i)}
+    (8 x 4).  Every block has full column rank (checked exactly), so the Hermitian solution is
+    unique: ``X = V X0 V^H``, ``Y = U Y0 U^H`` for the integer Hermitian ``X0, Y0`` that built C."""
+    import flint
+
+    U, V = [_householder(rng, n), _householder(rng, n)], [_householder(rng, n), _householder(rng, n)]
+    a = [_int_scalar_dq(rng) for _ in range(n)]
+    b = [_int_scalar_dq(rng) for _ in range(n)]
+    da, db = np.asarray(DQMatrix.zeros(n, n, EXACT).data).copy(), np.asarray(DQMatrix.zeros(n, n, EXACT).data).copy()
+    for i in range(n):
+        da[:, i, i] = EXACT.asarray(a[i].astype(object))
+        db[:, i, i] = EXACT.asarray(b[i].astype(object))
+    DA, DB = DQMatrix(da, EXACT), DQMatrix(db, EXACT)
+    X0, Y0 = _hermitian(rng, n), _hermitian(rng, n)
+    L = [_left_matrix(x) for x in a]
+    R = [_right_matrix(x) for x in b]
+    K = np.diag([1, -1, -1, -1, 1, -1, -1, -1])
+    sigmas = []
+    for i in range(n):
+        D = np.hstack([L[i][:, [0, 4]], -R[i][:, [0, 4]]])
+        if flint.fmpz_mat(D.tolist()).rank() != 4:                # pragma: no cover - generator invariant
+            raise ArithmeticError(f"axyb-hermitian n{n}: diagonal block {i} is rank-deficient")
+        sigmas.append(np.linalg.svd(D.astype(float), compute_uv=False))
+        for j in range(i + 1, n):
+            M = np.block([[L[i], -R[j]], [L[j] @ K, -R[i] @ K]])
+            if flint.fmpz_mat(M.tolist()).rank() != 16:          # pragma: no cover - generator invariant
+                raise ArithmeticError(f"axyb-hermitian n{n}: block ({i}, {j}) is rank-deficient")
+            sigmas.append(np.linalg.svd(M.astype(float), compute_uv=False) / math.sqrt(2))
+    sigma = np.concatenate(sigmas)
+    cond = float(sigma.max() / sigma.min())
+    A = _unitary_sandwich(U, DA, V)
+    B = _unitary_sandwich(U, DB, V)
+    X = _unitary_sandwich(V, X0, V)
+    Y = _unitary_sandwich(U, Y0, U)
+    C = _unitary_sandwich(U, DA @ X0 - Y0 @ DB, V)                  # = A X - Y B, since V^H V = U^H U = I
+    w = DQMatrix.random_integer(n, 1, rng, EXACT, 3)                # Freivalds, exactly over Q
+    if not (A @ (X @ w) - Y @ (B @ w)).exactly_equals(C @ w):     # pragma: no cover - generator invariant
+        raise ArithmeticError(f"axyb-hermitian n{n}: the exact answer does not solve the system")
+    if not (X.H.exactly_equals(X) and Y.H.exactly_equals(Y)):     # pragma: no cover
+        raise ArithmeticError(f"axyb-hermitian n{n}: X or Y is not Hermitian")
+    outputs = {"X": _dq(X), "Y": _dq(Y)}
+    return _vector("axyb-hermitian", f"axyb-hermitian-n{n}-01", f"n{n}-01", "axyb-hermitian",
+                   f"AX - YB = C with X, Y Hermitian, {n} x {n} dense dual quaternion matrices, consistent with a "
+                   "unique Hermitian solution (exact answer: exact unitary change of coordinates)",
+                   {"A": _dq(A), "B": _dq(B), "C": _dq(C)}, outputs,
+                   _large_tolerance(n, cond, _scale(*outputs.values(), _dq(C))),
+                   {"consistent": True, "size": n,
+                    "certified_by": "exact rational arithmetic (python-flint fmpq): C = A X - Y B exactly, X and Y "
+                                    "Hermitian; uniqueness from exact ranks of the decoupled blocks"})
+
+
 _BUILDERS: dict[str, Callable] = {
     "axyb": _family_axyb, "axyb-hermitian": _family_axyb_hermitian, "dqsys": _family_dqsys,
     "products": _family_products, "qrank-pinv": _family_qrank, "dq-eig": _family_dqeig, "handeye": _family_handeye,
 }
 
 
-def build_family(family: str, seed: int = 0) -> list[dict]:
-    """The vectors of one family, deterministic in ``seed``."""
+_LARGE_BUILDERS: dict[str, Callable] = {"axyb": _large_axyb, "axyb-hermitian": _large_axyb_hermitian}
+
+
+def build_family(family: str, seed: int = 0, large: tuple[int, ...] = ()) -> list[dict]:
+    """The vectors of one family, deterministic in ``seed``; ``large`` adds the axyb and
+    axyb-hermitian vectors of those sizes (each from its own random stream, so the small vectors
+    do not change)."""
     if family not in _BUILDERS:
         raise ValueError(f"unknown family {family!r}; families: {', '.join(FAMILIES)}")
     rng = np.random.default_rng([int(seed), FAMILIES.index(family)])
-    return _BUILDERS[family](rng)
+    out = _BUILDERS[family](rng)
+    if family in _LARGE_BUILDERS:
+        for n in large:
+            out.append(_LARGE_BUILDERS[family](np.random.default_rng([int(seed), FAMILIES.index(family), 1000 + int(n)]),
+                                               int(n)))
+    return out
 
 
-def build_corpus(families=FAMILIES, seed: int = 0) -> list[dict]:
-    return [v for f in families for v in build_family(f, seed)]
+def build_corpus(families=FAMILIES, seed: int = 0, large: tuple[int, ...] = ()) -> list[dict]:
+    return [v for f in families for v in build_family(f, seed, large)]
 
 
 # --- our float64 implementation as a candidate ------------------------------------------------------
@@ -555,7 +892,12 @@ def float64_answers(vector: dict) -> dict[str, np.ndarray]:
         from .axyb import residual_fr, solve_axyb, solve_axyb_hermitian
 
         A, B, C = (_float_dq(inp[k]) for k in "ABC")
-        sol = (solve_axyb if op == "axyb" else solve_axyb_hermitian)(A, B, C)
+        if max(A.shape + B.shape) > 8:                  # the dense [U V] would be 8mp x 8n(m+p)
+            from .axyb_structured import solve_axyb_structured
+
+            sol = solve_axyb_structured(A, B, C, hermitian=op == "axyb-hermitian")
+        else:
+            sol = (solve_axyb if op == "axyb" else solve_axyb_hermitian)(A, B, C)
         out = {"X": np.asarray(sol.X.data, float), "Y": np.asarray(sol.Y.data, float)}
         if "residual_FR" in vector["outputs"]:
             out["residual_FR"] = np.asarray(float(residual_fr(A, B, C, sol.X, sol.Y)))

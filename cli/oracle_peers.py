@@ -1,0 +1,227 @@
+"""``dqverify oracle peers DIR``: grade public implementations that overlap a family (issue #18).
+
+Each adapter turns one vector's inputs into the peer's call and the peer's answer back into the
+canonical arrays, and is graded by :func:`dqverify.numeric.oracle.grade_vector` on the outputs
+it covers, like any candidate.  Adapters (the ``peers`` extra installs the libraries):
+
+* **quatica** (quaternion matrices, numpy-quaternion arrays): ``utils.rank``; pseudoinverses by
+  ``NewtonSchulzPseudoinverse`` (damped), ``HigherOrderNewtonSchulzPseudoinverse`` (third order)
+  and the real-SVD path ``real_expand`` / ``compute_real_svd_pinv`` / ``real_contract``.
+* **DQ Robotics** (``dqrobotics.DQ``, scalars with ``vec8`` in dqverify's component order): the
+  ``products`` family entry by entry (``*``, ``+``, ``conj``).
+* **OpenCV** ``calibrateHandEye`` (five methods) on the ``handeye-axxb`` vectors: the motions
+  ``A_k X = X B_k`` are fed as absolute poses ``gripper2base = [I, A_1, ...]`` and
+  ``target2cam = [I, B_1^-1, ...]`` (then ``G_k X C_k = X`` for every k, as OpenCV's model needs).
+
+A peer that is not installed is reported in one line and the others are graded.  A convention
+difference is labelled ``convention`` in the table, not counted as a failure.
+"""
+from __future__ import annotations
+
+import importlib
+import importlib.metadata
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from dqverify.numeric.oracle import grade_vector, reference_array
+
+__all__ = ["PEERS", "Peer", "grade_peers", "table_markdown"]
+
+
+@dataclass(frozen=True)
+class Peer:
+    name: str                       # the adapter's id on the command line
+    distribution: str               # the PyPI name whose version is reported
+    module: str                     # imported to see whether the peer is installed
+    operations: tuple[str, ...]     # the vector operations it covers
+    solve: Callable[[dict], dict]   # vector -> {output: canonical array}
+    note: str = ""
+    convention: dict = field(default_factory=dict)   # output -> label of a convention difference
+
+
+# --- quatica -----------------------------------------------------------------------------------------
+def _quat_in(value: dict):
+    import quaternion
+
+    comps = reference_array(value)                       # (4, m, n)
+    return quaternion.as_quat_array(np.ascontiguousarray(np.moveaxis(comps, 0, -1)))
+
+
+def _quat_out(Q) -> np.ndarray:
+    import quaternion
+
+    return np.moveaxis(quaternion.as_float_array(np.asarray(Q)), -1, 0)
+
+
+def _quatica_ns(vector: dict) -> dict:
+    from quatica.solver import NewtonSchulzPseudoinverse
+
+    return {"pinv": _quat_out(NewtonSchulzPseudoinverse().compute(_quat_in(vector["inputs"]["A"]))[0])}
+
+
+def _quatica_ns_long(vector: dict) -> dict:
+    from quatica.solver import NewtonSchulzPseudoinverse
+
+    solver = NewtonSchulzPseudoinverse(max_iter=1000, tol=0.0, compute_residuals=False)
+    return {"pinv": _quat_out(solver.compute(_quat_in(vector["inputs"]["A"]))[0])}
+
+
+def _quatica_ns3(vector: dict) -> dict:
+    from quatica.solver import HigherOrderNewtonSchulzPseudoinverse
+
+    return {"pinv": _quat_out(HigherOrderNewtonSchulzPseudoinverse().compute(_quat_in(vector["inputs"]["A"]))[0])}
+
+
+def _quatica_real_svd(vector: dict) -> dict:
+    from quatica.utils import compute_real_svd_pinv, real_contract, real_expand
+
+    Q = _quat_in(vector["inputs"]["A"])
+    m, n = Q.shape
+    return {"pinv": _quat_out(real_contract(compute_real_svd_pinv(real_expand(Q)), n, m))}
+
+
+def _quatica_rank(vector: dict) -> dict:
+    from quatica.utils import rank
+
+    return {"rank": np.asarray(rank(_quat_in(vector["inputs"]["A"])))}
+
+
+# --- DQ Robotics --------------------------------------------------------------------------------------
+def _dqrobotics_products(vector: dict) -> dict:
+    from dqrobotics import DQ, conj
+
+    X, Z = (reference_array(vector["inputs"][k]) for k in ("X", "Z"))
+    comps = X.shape[0]
+
+    def dq(a, i, j):
+        return DQ([float(v) for v in a[:, i, j]] + [0.0] * (8 - comps))
+
+    def back(entries, m, n):
+        out = np.zeros((comps, m, n))
+        for (i, j), e in entries.items():
+            out[:, i, j] = np.asarray(e.vec8())[:comps]
+        return out
+
+    m, k = X.shape[1:]
+    p = Z.shape[2]
+    XZ = {}
+    for i in range(m):
+        for j in range(p):
+            total = DQ([0.0] * 8)
+            for t in range(k):
+                total = total + dq(X, i, t) * dq(Z, t, j)
+            XZ[i, j] = total
+    XH = {(j, i): conj(dq(X, i, j)) for i in range(m) for j in range(k)}
+    return {"XZ": back(XZ, m, p), "XH": back(XH, k, m)}
+
+
+# --- OpenCV -------------------------------------------------------------------------------------------
+def _opencv_handeye(method_name: str) -> Callable[[dict], dict]:
+    def solve(vector: dict) -> dict:
+        import cv2
+
+        As, Bs = reference_array(vector["inputs"]["A"]), reference_array(vector["inputs"]["B"])
+        gripper = [np.eye(4)] + list(As)
+        target = [np.eye(4)] + [np.linalg.inv(B) for B in Bs]
+        R, t = cv2.calibrateHandEye([g[:3, :3] for g in gripper], [g[:3, 3:] for g in gripper],
+                                    [c[:3, :3] for c in target], [c[:3, 3:] for c in target],
+                                    method=getattr(cv2, f"CALIB_HAND_EYE_{method_name}"))
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, np.asarray(t).reshape(3)
+        return {"X": X}
+    return solve
+
+
+PEERS: tuple[Peer, ...] = (
+    Peer("quatica-rank", "quatica", "quatica", ("qrank-pinv",), _quatica_rank, "quatica.utils.rank"),
+    Peer("quatica-newton-schulz", "quatica", "quatica", ("qrank-pinv",), _quatica_ns,
+         "solver.NewtonSchulzPseudoinverse() (damped, defaults)"),
+    Peer("quatica-newton-schulz-long", "quatica", "quatica", ("qrank-pinv",), _quatica_ns_long,
+         "solver.NewtonSchulzPseudoinverse(max_iter=1000, tol=0) (damped, run long)"),
+    Peer("quatica-newton-schulz-3", "quatica", "quatica", ("qrank-pinv",), _quatica_ns3,
+         "solver.HigherOrderNewtonSchulzPseudoinverse() (third order, defaults)"),
+    Peer("quatica-real-svd", "quatica", "quatica", ("qrank-pinv",), _quatica_real_svd,
+         "utils.compute_real_svd_pinv on real_expand (cuts singular values below an absolute 1e-12)"),
+    Peer("dqrobotics-products", "dqrobotics", "dqrobotics", ("products",), _dqrobotics_products,
+         "DQ *, +, conj entry by entry"),
+    *(Peer(f"opencv-{m.lower()}", "opencv-python-headless", "cv2", ("handeye-axxb",), _opencv_handeye(m),
+           f"cv2.calibrateHandEye(method=CALIB_HAND_EYE_{m})")
+      for m in ("TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS")),
+)
+
+
+def _version(peer: Peer) -> str | None:
+    try:
+        importlib.import_module(peer.module)
+    except Exception:                   # ImportError, or a broken install raising anything
+        return None
+    try:
+        return importlib.metadata.version(peer.distribution)
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def grade_peers(vectors: list[dict], names: list[str] | None = None) -> tuple[list[dict], list[str]]:
+    """Rows of the peers table, and one line per peer that is not installed."""
+    rows, missing = [], []
+    for peer in PEERS:
+        if names and peer.name not in names:
+            continue
+        covered = [v for v in vectors if v["operation"] in peer.operations]
+        if not covered:
+            continue
+        version = _version(peer)
+        if version is None:
+            missing.append(f"peer {peer.name}: {peer.distribution} is not installed "
+                           "(pip install 'dqverify[peers]'); skipped")
+            continue
+        passed, worst, first, conventions, failed = 0, 0.0, None, [], []
+        for v in covered:
+            try:
+                with np.errstate(all="ignore"):
+                    answers = peer.solve(v)
+                graded = {**v, "outputs": {k: s for k, s in v["outputs"].items() if k in answers}}
+                grade = grade_vector(graded, answers)
+                error = max((r["error"] for r in grade["outputs"].values()), default=0.0)
+                ok = grade["passed"]
+                why = "; ".join(f"{k} err {r['error']:.3g} > tol {r['tolerance']:.3g}"
+                                for k, r in grade["outputs"].items() if not r["passed"])
+                if any(not np.all(np.isfinite(np.asarray(a, float))) for a in answers.values()):
+                    why = "NaN or inf in the answer; " + why
+            except Exception as error_:         # a peer crashing on a vector fails that vector
+                ok, error, why = False, math.inf, f"raised {type(error_).__name__}: {str(error_)[:80]}"
+            conv = [k for k in peer.convention if k in v["outputs"]]
+            if conv and not ok:
+                conventions.append(v["id"])
+                continue
+            passed += ok
+            worst = max(worst, error)
+            if not ok:
+                failed.append(v["id"] + (" (NaN)" if why.startswith("NaN") else ""))
+            if not ok and first is None:
+                first = (v["id"], why)
+        rows.append({"family": covered[0]["family"], "peer": peer.name, "distribution": peer.distribution,
+                     "version": version, "call": peer.note, "passed": passed, "graded": len(covered),
+                     "worst_error": worst, "first_failure": first[0] if first else None,
+                     "failure": first[1] if first else None, "convention": conventions, "failed": failed,
+                     "reproducer": (f"dqverify oracle peers DIR --peers {peer.name} --vectors {first[0]}"
+                                    if first else None)})
+    return rows, missing
+
+
+def table_markdown(rows: list[dict]) -> str:
+    lines = ["| family | peer (version) | call | vectors passed | worst error | first failing vector | reproducer |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        fail = f"`{r['first_failure']}`: {r['failure']}" if r["first_failure"] else "none"
+        if len(r["failed"]) > 1:
+            fail += f" (all failing: {', '.join(r['failed'])})"
+        if r["convention"]:
+            fail += f"; convention difference (not a failure): {', '.join(r['convention'])}"
+        repro = f"`{r['reproducer']}`" if r["reproducer"] else ""
+        lines.append(f"| {r['family']} | {r['peer']} ({r['distribution']} {r['version']}) | {r['call']} | "
+                     f"{r['passed']} of {r['graded']} | {r['worst_error']:.3g} | {fail} | {repro} |")
+    return "\n".join(lines) + "\n"
