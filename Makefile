@@ -10,7 +10,7 @@ OUT    := reports/build
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,handeye,report]'
+	$(BIN)/python -m pip install --quiet -e '.[test,handeye,report,peers]'
 	rm -f $(VENV)/.installed-*
 	touch $@
 
@@ -34,9 +34,10 @@ report: $(STAMP) system-deps
 test: $(STAMP) system-deps
 	$(BIN)/python -m pytest -p no:cacheprovider
 
-## make bench: time the AX - YB = C solvers against their targets (bench/results.json, bench/axyb.png; see bench/README.md)
+## make bench: time the AX - YB = C and AX = B, XC = D solvers against their targets (bench/results.json, bench/axyb.png, bench/dqsys-results.json; see bench/README.md)
 bench: $(STAMP)
 	$(BIN)/python bench/axyb.py
+	$(BIN)/python bench/dqsys.py
 
 ## make bench-handeye: compare the hand-eye solvers with OpenCV (bench/handeye-results.json, bench/handeye.png)
 bench-handeye: $(STAMP)

@@ -20,6 +20,11 @@ seed recorded in the output); the same seed gives the same inputs to every solve
    the baseline through /proc/self/clear_refs where the kernel allows it).
 6. wall time of ``dqverify check`` and ``dqverify check --quick`` (run from the project root,
    output discarded; exit code and number of claims recorded).
+7. the whole ``dqverify solve`` command (issue #20) at n = 8 (general and Hermitian) and n = 64
+   (general), float64 tier, default reference, on the float inputs of rows 1/2 written as
+   17-digit decimals: its wall time beside the in-process solve of the same file (the solver the
+   command picks, in a warm child) and the start-up (the command on a 1 x 1 problem with
+   ``--reference none``); the agreement field the command reported is recorded.
 
 Every repeat time is recorded; the reported value is the median (statistics.median, the mean of
 the two middle values for an even count).  Each child first solves a tiny problem of the same
@@ -100,6 +105,13 @@ FLOOR_RATIO_128_MAX = 300.0
 EXACT_8_MAX_S = 2.0
 CHECK_FULL_MAX_S = 120.0
 CHECK_QUICK_MAX_S = 20.0
+COMMAND_RATIO_MAX = 3.0               # whole `solve` command / (in-process solve + start-up)
+
+#: The whole `dqverify solve` command (row 7): (problem, n), float inputs of seed float_seed(n).
+COMMAND_ROWS = (("axyb", 8), ("axyb-hermitian", 8), ("axyb", 64))
+QUICK_COMMAND_ROWS = (("axyb", 8),)
+DEFAULT_COMMAND_REPEATS = 3
+STARTUP_REPEATS = 5
 
 TARGETS = (
     ("speedup16", "structured over dense float64 at n = 16, equal accuracy",
@@ -110,7 +122,12 @@ TARGETS = (
     ("exact8", "exact minimal-norm solution at n = 8", "<= 2 s"),
     ("check_full", "full `dqverify check`", "<= 120 s"),
     ("check_quick", "`dqverify check --quick`", "<= 20 s"),
+    ("command8", "whole `solve axyb --tier float64` at n = 8", "<= 3x (solve + start-up)"),
+    ("command8h", "whole `solve axyb-hermitian --tier float64` at n = 8", "<= 3x (solve + start-up)"),
+    ("command64", "whole `solve axyb --tier float64` at n = 64", "<= 3x (solve + start-up)"),
 )
+#: target id -> the command row it judges
+COMMAND_TARGETS = {"command8": ("axyb", 8), "command8h": ("axyb-hermitian", 8), "command64": ("axyb", 64)}
 
 MIB = 1024.0 * 1024.0
 
@@ -317,9 +334,43 @@ def run_worker(spec: dict) -> dict:
     return record
 
 
+def run_solve_worker(spec: dict) -> dict:
+    """Row 7, in-process: the solve of the command's own input file, timed as the command runs it
+    (the file read exactly, rounded to float64, the solver ``--method auto`` picks)."""
+    from pathlib import Path as _Path
+
+    from dqverify.cli.solve import AUTO_STRUCTURED_FROM, _read_input, _solve
+    from dqverify.numeric.tiers import FLOAT64
+
+    problem, repeats = spec["problem"], spec["repeats"]
+    record = {"kind": "solve", "problem": problem, "n": spec["n"], "seed": spec["seed"], "repeats": repeats,
+              "pid": os.getpid(), "status": "ok"}
+    try:
+        A, B, C = (M.to_tier(FLOAT64) for M in _read_input(_Path(spec["input"]), problem))
+        wA, wB, wC = (M.to_tier(FLOAT64) for M in _read_input(_Path(spec["warmup"]), problem))
+        (m, n), (_, p) = A.shape, B.shape
+        method = "structured" if 8 * n * (p + m) >= AUTO_STRUCTURED_FROM[problem]["float64"] else "dense"
+        record["method"] = method
+        _solve(problem, wA, wB, wC, "corrected", method)                 # warm-up, untimed
+        record["baseline_rss_mib"] = _rss_mib()
+        times = []
+        for _r in range(repeats):
+            t0 = time.perf_counter()
+            solution = _solve(problem, A, B, C, "corrected", method)
+            times.append(time.perf_counter() - t0)
+        record["times"] = times
+        record["median"] = statistics.median(times)
+        record["iterations"] = (solution.details or {}).get("iterations")
+        record["peak_rss_mib"] = _peak_mib()
+    except Exception as exc:                                           # reported, not raised
+        record.update(status="error", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc(limit=8),
+                      times=[])
+    return record
+
+
 def worker_main(spec_text: str) -> int:
     spec = json.loads(spec_text)
-    record = run_worker(spec)
+    record = run_solve_worker(spec) if spec["kind"] == "solve" else run_worker(spec)
     with open(spec["result"], "w") as fh:
         json.dump(record, fh)
     return 0
@@ -330,7 +381,7 @@ def worker_main(spec_text: str) -> int:
 # =================================================================================================
 
 def run_job(spec: dict, workdir: Path, timeout: float, label: str, index: int, total: int) -> dict:
-    tag = f"{spec['kind']}-{spec['n']}"
+    tag = f"{spec['kind']}-{spec.get('problem', 'axyb')}-{spec['n']}"
     spec = dict(spec, result=str(workdir / f"{tag}.json"))
     if spec["kind"] in ("dense", "structured"):
         spec["save"] = str(workdir / f"{tag}.npz")
@@ -416,6 +467,79 @@ def time_check(quick: bool, repeats: int, workdir: Path, timeout: float, index: 
     return record
 
 
+# --- row 7: the whole `dqverify solve` command ----------------------------------------------------
+
+def write_problem(path: Path, n: int, seed: int, problem: str) -> Path:
+    """The float inputs of rows 1/2 (A, B, C of ``default_rng(seed)``) as a problem JSON, each
+    component written as its shortest round-trip decimal (``repr``, up to 17 digits): what a user's
+    file of float64 numbers holds.  The float64 tier reads back the same doubles."""
+    rng = np.random.default_rng(seed)
+    matrices = {}
+    for name in "ABC":
+        data = rng.standard_normal((8, n, n))
+        matrices[name] = [[[repr(float(data[c, i, j])) for c in range(8)] for j in range(n)] for i in range(n)]
+    path.write_text(json.dumps({"schema": "dqverify.problem/1", "problem": problem, "matrices": matrices}))
+    return path
+
+
+def time_command(argv: list[str], repeats: int, timeout: float, output: Path | None = None) -> dict:
+    """Wall time of ``dqverify solve ...`` (one fresh process per repeat), and the agreement field."""
+    command = dqverify_command() + ["solve"] + argv + (["--output", str(output)] if output else [])
+    record = {"command": " ".join(command), "times": [], "exit_codes": [], "status": "ok"}
+    for _r in range(repeats):
+        t0 = time.perf_counter()
+        try:
+            proc = subprocess.run(command, cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.PIPE, text=True, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            record.update(status="timeout", error=f"exceeded the {timeout:g} s budget")
+            break
+        record["times"].append(time.perf_counter() - t0)
+        record["exit_codes"].append(proc.returncode)
+        if proc.returncode != 0:
+            record.update(status="error", error=f"exit code {proc.returncode}: {proc.stderr.strip()[-300:]}")
+            break
+    if record["times"] and record["status"] == "ok":
+        record["median"] = statistics.median(record["times"])
+    if output is not None and output.exists() and record["status"] == "ok":
+        try:
+            agreement = json.loads(output.read_text()).get("agreement", {})
+            record["agreement"] = {k: v for k, v in agreement.items() if k != "reference_method"}
+        except (OSError, ValueError):
+            pass
+    return record
+
+
+def run_commands(rows, repeats: int, startup_repeats: int, workdir: Path, timeout: float, first: int,
+                 total: int) -> dict:
+    """Row 7: start-up once, then per (problem, n) the in-process solve and the whole command."""
+    out = {"rows": []}
+    tiny = write_problem(workdir / "startup.json", 1, WARMUP_SEED, "axyb")
+    log(f"[{first:2d}/{total}] start-up: dqverify solve on a 1 x 1 problem, --reference none "
+        f"({startup_repeats} repeats) ...")
+    out["startup"] = time_command(["axyb", "--input", str(tiny), "--tier", "float64", "--reference", "none"],
+                                  startup_repeats, timeout, workdir / "startup-out.json")
+    log(f"        done: median {fmt_time(out['startup'].get('median'))}")
+    for k, (problem, n) in enumerate(rows, first + 1):
+        path = write_problem(workdir / f"command-{problem}-{n}.json", n, float_seed(n), problem)
+        warm = write_problem(workdir / f"command-{problem}-warmup.json", 2, WARMUP_SEED, problem)
+        spec = {"kind": "solve", "problem": problem, "n": n, "seed": float_seed(n), "repeats": repeats,
+                "input": str(path), "warmup": str(warm)}
+        solve = run_job(spec, workdir, timeout, f"in-process solve {problem} n={n}", k, total)
+        log(f"        whole command: dqverify solve {problem} --tier float64 ({repeats} repeats) ...")
+        command = time_command([problem, "--input", str(path), "--tier", "float64"], repeats, timeout,
+                               workdir / f"command-{problem}-{n}-out.json")
+        log(f"        done: median {fmt_time(command.get('median'))}, agreement {command.get('agreement')}")
+        startup, solved, whole = median_of(out["startup"]), median_of(solve), median_of(command)
+        budget = None if startup is None or solved is None else COMMAND_RATIO_MAX * (solved + startup)
+        out["rows"].append({"problem": problem, "n": n, "seed": float_seed(n), "solve": solve, "command": command,
+                            "solve_median": solved, "startup_median": startup, "command_median": whole,
+                            "allowed_seconds": budget,
+                            "command_over_solve_and_startup": ratio(whole, None if budget is None
+                                                                    else budget / COMMAND_RATIO_MAX)})
+    return out
+
+
 # --- comparisons -------------------------------------------------------------------------------
 
 def rel_difference(dense: dict, structured: dict) -> float | None:
@@ -461,7 +585,7 @@ def median_of(record: dict | None):
 
 # --- targets ------------------------------------------------------------------------------------
 
-def evaluate_targets(meas: dict, comparisons: dict, checks: dict, planned: dict) -> list[dict]:
+def evaluate_targets(meas: dict, comparisons: dict, checks: dict, planned: dict, commands: dict | None = None) -> list[dict]:
     def get(kind, n):
         return meas.get((kind, n))
 
@@ -532,6 +656,24 @@ def evaluate_targets(meas: dict, comparisons: dict, checks: dict, planned: dict)
                 value = {"median_seconds": rec["median"], "exit_codes": rec["exit_codes"]}
                 verdict = "PASS" if rec["median"] <= limit and rec.get("status") == "ok" else "FAIL"
                 measured = f"{fmt_time(rec['median'])} (exit {','.join(map(str, rec['exit_codes']))})"
+        elif tid in COMMAND_TARGETS:
+            want = COMMAND_TARGETS[tid]
+            row = next((r for r in (commands or {}).get("rows", []) if (r["problem"], r["n"]) == want), None)
+            if want not in planned.get("commands", ()):
+                verdict, measured = "SKIPPED", "not measured (--quick)"
+            elif row is None or row["command_median"] is None or row["allowed_seconds"] is None:
+                bad = None if row is None else next(
+                    (rec for rec in (row["command"], row["solve"], (commands or {}).get("startup"))
+                     if median_of(rec) is None), None)
+                verdict, measured = "FAIL", f"{'no measurement' if bad is None else bad.get('status')}: " \
+                                            f"{(bad or {}).get('error', '')}"[:120]
+            else:
+                value = {"command_seconds": row["command_median"], "solve_seconds": row["solve_median"],
+                         "startup_seconds": row["startup_median"], "allowed_seconds": row["allowed_seconds"],
+                         "ratio": row["command_over_solve_and_startup"]}
+                verdict = "PASS" if row["command_median"] <= row["allowed_seconds"] else "FAIL"
+                measured = (f"{fmt_time(row['command_median'])} vs 3 x ({fmt_time(row['solve_median'])} + "
+                            f"{fmt_time(row['startup_median'])}) = {fmt_time(row['allowed_seconds'])}")
         rows.append({"id": tid, "label": label, "target": target, "measured": measured,
                      "verdict": verdict, "value": value})
     return rows
@@ -624,6 +766,27 @@ def print_report(doc: dict, meas: dict) -> None:
         else:
             print(f"   {key:5s}: {fmt_time(rec.get('median'))}, exit {rec.get('exit_codes')}, "
                   f"{rec.get('claims')} claims ({rec['command']})")
+
+    commands = doc.get("commands") or {}
+    print("\n7. the whole `dqverify solve` command, float64, 17-digit inputs, default reference "
+          "(start-up: 1 x 1 problem, --reference none)")
+    if commands.get("rows"):
+        print(f"   start-up {fmt_time(median_of(commands.get('startup')))}")
+        print(f"{'problem':>15} {'n':>3}  {'solve':>9}  {'method':>10}  {'command':>9}  {'cmd/(solve+start)':>17}  "
+              f"reference")
+        for row in commands["rows"]:
+            agreement = row["command"].get("agreement") or {}
+            if agreement.get("reference"):
+                ref = (f"{agreement['reference']}: {min(agreement['digits_X'], agreement['digits_Y']):.1f} digits"
+                       + (f" (reference known to {agreement['reference_digits']:.1f})"
+                          if "reference_digits" in agreement else ""))
+            else:
+                ref = (agreement.get("skipped") or agreement.get("note") or "-")[:60]
+            print(f"{row['problem']:>15} {row['n']:>3}  {fmt_time(row['solve_median']):>9}  "
+                  f"{row['solve'].get('method', '-'):>10}  {fmt_time(row['command_median']):>9}  "
+                  f"{fmt_num(row['command_over_solve_and_startup'], 3):>17}  {ref}")
+    else:
+        print("   not run")
 
     print("\ntargets")
     w1 = max(len(t["label"]) for t in doc["targets"])
@@ -869,7 +1032,10 @@ def main(argv=None) -> int:
     for n in exact_only_sizes:
         jobs.append(({"kind": "exact", "n": n, "seed": exact_seed(n), "repeats": reps("exact", n)}, f"exact n={n}"))
     check_jobs = [] if (quick or args.skip_check) else ["quick", "full"]
-    total = len(jobs) + len(check_jobs)
+    command_rows = QUICK_COMMAND_ROWS if quick else COMMAND_ROWS
+    command_repeats = args.repeats or (1 if quick else DEFAULT_COMMAND_REPEATS)
+    startup_repeats = args.repeats or (2 if quick else STARTUP_REPEATS)
+    total = len(jobs) + len(check_jobs) + 1 + len(command_rows)
 
     meas, checks = {}, {}
     with tempfile.TemporaryDirectory(prefix="axyb-bench-") as tmp:
@@ -878,6 +1044,8 @@ def main(argv=None) -> int:
             meas[(spec["kind"], spec["n"])] = run_job(spec, workdir, args.timeout, label, k, total)
         for k, key in enumerate(check_jobs, len(jobs) + 1):
             checks[key] = time_check(key == "quick", reps("check"), workdir, args.timeout, k, total)
+        commands = run_commands(command_rows, command_repeats, startup_repeats, workdir, args.timeout,
+                                len(jobs) + len(check_jobs) + 1, total)
 
         # comparisons (the saved solutions live in workdir)
         dvs, svf, evm = [], [], []
@@ -903,8 +1071,9 @@ def main(argv=None) -> int:
     comparisons = {"dense_vs_structured_rows": dvs, "structured_vs_floor_rows": svf, "exact_vs_mp_rows": evm,
                    "dense_vs_structured": {r["n"]: r for r in dvs}}
     planned = {"n16": 16 in dense_sizes, "n128": 128 in big_sizes, "n256": 256 in big_sizes,
-               "exact8": 8 in exact_only_sizes, "check": bool(check_jobs), "skip_check": args.skip_check}
-    targets = evaluate_targets(meas, comparisons, checks, planned)
+               "exact8": 8 in exact_only_sizes, "check": bool(check_jobs), "skip_check": args.skip_check,
+               "commands": tuple(command_rows)}
+    targets = evaluate_targets(meas, comparisons, checks, planned, commands)
     del comparisons["dense_vs_structured"]
 
     records = []
@@ -922,7 +1091,8 @@ def main(argv=None) -> int:
         "options": {"quick": quick, "repeats": args.repeats, "big_repeats": args.big_repeats, "strict": args.strict,
                     "skip_check": args.skip_check, "timeout_seconds": args.timeout, "out": str(args.out)},
         "sizes": {"dense_vs_structured": list(dense_sizes), "structured_large": list(big_sizes),
-                  "exact_vs_mp": list(exact_mp_sizes), "exact_only": list(exact_only_sizes)},
+                  "exact_vs_mp": list(exact_mp_sizes), "exact_only": list(exact_only_sizes),
+                  "commands": [list(row) for row in command_rows]},
         "seeds": seeds,
         "inputs": {"float64": "A, B, C: DQMatrix(rng.standard_normal((8, n, n)), FLOAT64) in that order, "
                               "rng = np.random.default_rng(seed); floor: A @ B",
@@ -939,6 +1109,14 @@ def main(argv=None) -> int:
         "measurements": records,
         "comparisons": comparisons,
         "check": checks,
+        "commands": {"startup": {k: v for k, v in commands["startup"].items() if not k.startswith("_")},
+                     "rows": [{**row, "solve": {k: v for k, v in row["solve"].items() if not k.startswith("_")}}
+                              for row in commands["rows"]],
+                     "definition": "command: wall time of `dqverify solve PROBLEM --input FILE --tier float64 "
+                                   "--output OUT` (default reference), median of fresh processes; solve: the "
+                                   "in-process solve of the same file as the command runs it (median, warm "
+                                   "child); start-up: the command on a 1 x 1 problem with --reference none; "
+                                   f"target: command <= {COMMAND_RATIO_MAX:g} x (solve + start-up)"},
         "targets": targets,
         "total_seconds": None,
     }

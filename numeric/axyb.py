@@ -47,6 +47,8 @@ __all__ = [
     "AXYBSolution",
     "solve_axyb",
     "solve_axyb_hermitian",
+    "project_hermitian",
+    "axyb_certificate",
     "general_solution",
     "exact_certificate",
     "residual_fr",
@@ -196,9 +198,34 @@ def unknowns_from_vector(z: np.ndarray, n: int, p: int, m: int, tier: Tier) -> t
 
 
 def residual_fr(A: DQMatrix, B: DQMatrix, C: DQMatrix, X: DQMatrix, Y: DQMatrix) -> Any:
-    """``||AX - YB - C||_{F^R}`` (its square in the exact tier, which has no square roots)."""
+    """``||AX - YB - C||_{F^R}`` (its square in the exact tier, which has no square roots).
+
+    The exact tier computes it fraction-free (:func:`_integer_scaled`): the exact solution of a
+    problem with float or long decimal inputs has denominators of tens of thousands of digits,
+    and products of such fractions entry by entry spend their time in gcds.
+    """
+    if A.tier.is_exact:
+        return _exact_residual_squared(A, B, C, X, Y)
     R = A @ X - Y @ B - C
-    return R.norm_squared() if R.tier.is_exact else R.norm_FR()
+    return R.norm_FR()
+
+
+def _integer_scaled(M: DQMatrix) -> tuple[DQMatrix, Any]:
+    """``(Z, d)`` with ``M = Z / d``: ``Z`` integer-valued (exact tier), ``d`` the lcm of the denominators."""
+    data, d = M.tier.integer_scaled(M.data)
+    return DQMatrix(data, M.tier), d
+
+
+def _exact_residual_squared(A, B, C, X, Y):
+    """``||AX - YB - C||^2`` over integers: ``L (AX - YB - C)`` is an integer matrix for
+    ``L = lcm(dA dX, dY dB, dC)``, so the square is ``||L R||^2 / L^2``."""
+    tier = A.tier
+    (Ai, dA), (Bi, dB), (Ci, dC), (Xi, dX), (Yi, dY) = map(_integer_scaled, (A, B, C, X, Y))
+    left, right = dA * dX, dY * dB
+    L = left * right // left.gcd(right)
+    L = L * dC // L.gcd(dC)
+    scaled = (Ai @ Xi).scale(L // left) - (Yi @ Bi).scale(L // right) - Ci.scale(L // dC)
+    return scaled.norm_squared() / tier.scalar(L * L)
 
 
 def exact_certificate(matrix: np.ndarray, rhs: np.ndarray) -> dict:
@@ -290,40 +317,79 @@ def general_solution(A: DQMatrix, B: DQMatrix, C: DQMatrix, y: np.ndarray, form:
     return unknowns_from_vector(z, n, p, m, tier)
 
 
-def solve_axyb_hermitian(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str = "corrected",
-                         certify: bool = False) -> AXYBSolution:
-    """Algorithm 4.3: test (9) and a Hermitian solution.
+def project_hermitian(M: np.ndarray, n: int, tier: Tier) -> np.ndarray:
+    """``M diag(P, P)``, ``P`` the orthogonal projector onto the Hermitian n x n matrices
+    (:func:`hermitian_projector`), by column operations instead of a product.
 
-    ``form="printed"`` follows (11): the minimal Euclidean norm of (X^, Y^).
-    ``form="corrected"`` gives the minimal F^R-norm Hermitian (least-squares) solution.
+    ``P`` maps the coordinate (c, u, v) to half of itself plus half of its mirror (c, v, u), with the
+    sign of ``X^H``: + for the real parts (components 0 and 4), - for the i, j, k parts.  So column
+    (c, u, v) of ``M P`` is ``(M[:, (c, u, v)] + sign M[:, (c, v, u)]) / 2``: the diagonal stays
+    for the real parts and vanishes for the others.  Exact halving: the same numbers as the product
+    in every tier, at O(size of M) cost.
     """
-    _check_sizes(A, B, C)
+    size = 8 * n * n
+    index = np.arange(size).reshape(8, n, n)
+    mirror = np.transpose(index, (0, 2, 1)).ravel()
+    flip = np.array([sign < 0 for sign in CONJUGATION_SIGNS_DQ for _ in range(n * n)])
+    half = tier.scalar("1/2")
+    with tier.context():
+        blocks = []
+        for start in range(0, M.shape[1], size):
+            block = M[:, start:start + size]
+            partner = block[:, mirror]
+            partner[:, flip] = -partner[:, flip]
+            blocks.append((block + partner) * half)
+        return np.hstack(blocks)
+
+
+def _hermitian_system(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str):
+    """The real system of Algorithm 4.3 and how its solution becomes (X, Y): ``(system, c, lift)``."""
     tier = A.tier
     n = A.shape[0]
     if A.shape != (n, n) or B.shape != (n, n):
         raise ValueError(f"the Hermitian problem needs square A, B, C of one size; got A {A.shape}, B {B.shape}")
     M = coefficient_matrix(A, B, "corrected")               # Theorem 3.6 prints V = -N3 psi N3
     c = rhs_vector(C)
-    H = hermitian_basis_matrix(n, tier)
-    k = H.shape[1]
     with tier.context():
         if form == "printed":
+            H = hermitian_basis_matrix(n, tier)
+            k = H.shape[1]
             MH = np.hstack([tier.matmul(M[:, :8 * n * n], H), tier.matmul(M[:, 8 * n * n:], H)])
-            coords = tier.min_norm_solve(MH, c)
-            X = hermitian_from_coordinates(coords[:k], n, tier)
-            Y = hermitian_from_coordinates(coords[k:], n, tier)
-            system, solution_vector = MH, coords
-        else:
-            P = hermitian_projector(n, tier)
-            zero = tier.zeros(P.shape)
-            PP = np.block([[P, zero], [zero, P]])
-            MP = tier.matmul(M, PP)
-            z = tier.min_norm_solve(MP, c)
-            X, Y = unknowns_from_vector(z, n, n, n, tier)
-            system, solution_vector = MP, z
+            return MH, c, lambda coords: (hermitian_from_coordinates(coords[:k], n, tier),
+                                          hermitian_from_coordinates(coords[k:], n, tier))
+        return project_hermitian(M, n, tier), c, lambda z: unknowns_from_vector(z, n, n, n, tier)
+
+
+def solve_axyb_hermitian(A: DQMatrix, B: DQMatrix, C: DQMatrix, form: str = "corrected",
+                         certify: bool = False) -> AXYBSolution:
+    """Algorithm 4.3: test (9) and a Hermitian solution.
+
+    ``form="printed"`` follows (11): the minimal Euclidean norm of (X^, Y^).
+    ``form="corrected"`` gives the minimal F^R-norm Hermitian (least-squares) solution:
+    ``z = (M P)^+ c`` with ``M P`` from :func:`project_hermitian`.
+    """
+    _check_sizes(A, B, C)
+    tier = A.tier
+    system, c, lift = _hermitian_system(A, B, C, form)
+    with tier.context():
+        solution_vector = tier.min_norm_solve(system, c)
+    X, Y = lift(solution_vector)
     consistent, basis, cert = _consistency(tier, system, c, solution_vector, certify)
     return AXYBSolution(X, Y, tier, consistent, basis, residual_fr(A, B, C, X, Y), form, True, cert,
                         {"system_shape": list(system.shape)})
+
+
+def axyb_certificate(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: bool = False,
+                     form: str = "corrected") -> dict:
+    """The exact rank certificate that ``certify=True`` gives (:func:`exact_certificate` of the
+    system the solver of ``form`` solves), without solving: for the command line's certificate
+    beside a float64 or mp solve.  ``A``, ``B``, ``C`` in the exact tier (the input as given)."""
+    _check_sizes(A, B, C)
+    if hermitian:
+        system, c, _ = _hermitian_system(A, B, C, form)
+    else:
+        system, c = coefficient_matrix(A, B, form), rhs_vector(C)
+    return exact_certificate(system, c)
 
 
 def perturbation_norm_bound(m: int, n: int, p: int, radius: Any, hermitian: bool = False):

@@ -9,9 +9,11 @@ printed condition and formula with brute force on the real linear system
 """
 from __future__ import annotations
 
+import contextlib
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -22,12 +24,63 @@ from .tiers import EXACT
 __all__ = [
     "pinv", "L", "R", "lemma23", "theorem24", "Theorem32", "theorem32", "corollary33", "corollary34",
     "corollary35", "system_matrix", "linear_map_matrix", "real_solution_set_dimension", "image_dimension",
-    "quaternion_map_matrix", "stacked",
+    "quaternion_map_matrix", "stacked", "numerical_evaluation", "corollary33_terms", "corollary34_terms",
+    "corollary35_terms",
 ]
 
 
+class _Evaluation:
+    """The settings of :func:`numerical_evaluation`: the absolute cutoff and the inverses computed so far."""
+
+    def __init__(self, cutoff: Any):
+        self.cutoff = cutoff
+        self.inverses: dict[int, tuple[QMatrix, QMatrix]] = {}      # id -> (matrix, its inverse)
+        self.ranks: dict[int, tuple[QMatrix, int]] = {}
+
+
+_EVALUATION: ContextVar[_Evaluation | None] = ContextVar("dqsys_numerical_evaluation", default=None)
+
+
+@contextlib.contextmanager
+def numerical_evaluation(cutoff: Any) -> Iterator[None]:
+    """Evaluate the paper's formulas in a rounding tier (float64, mp) inside this block.
+
+    The paper's quantities are built from projectors: ``R_A0 A11`` is *exactly* zero when A_0 is onto,
+    but rounding leaves entries of about ``eps``, whose Moore-Penrose inverse, by the tiers' relative
+    rule alone (``max(rows, cols) eps sigma_max`` of that matrix itself), would be about ``1/eps``.
+    Inside this block :func:`pinv`, :func:`L`, :func:`R` and :func:`rank` of a floating tier count a
+    singular value as zero when it is at most ``max(cutoff, 4 max(rows, cols) eps ||A||_F)``: ``cutoff``
+    absolute, on the scale of the (normalized) data.  Each matrix object's inverse and rank are computed
+    once.
+    Exact and ball matrices are unaffected.  Nothing outside the block changes (a context variable).
+    """
+    token = _EVALUATION.set(_Evaluation(cutoff))
+    try:
+        yield
+    finally:
+        _EVALUATION.reset(token)
+
+
+def _cutoff(A: QMatrix, evaluation: _Evaluation) -> Any:
+    tier = A.tier
+    with tier.context():
+        flat = A.data.ravel()
+        frobenius = tier.sqrt(np.dot(flat, flat), nonnegative=True) if flat.size else tier.scalar(0)
+        relative = 4 * max(A.shape) * tier.eps * frobenius
+        cutoff = tier.scalar(evaluation.cutoff)
+        return relative if relative > cutoff else cutoff
+
+
 def pinv(A: QMatrix) -> QMatrix:
-    return quaternion_pinv(A)
+    evaluation = _EVALUATION.get()
+    if evaluation is None or not A.tier.floating:
+        return quaternion_pinv(A)
+    known = evaluation.inverses.get(id(A))
+    if known is not None and known[0] is A:
+        return known[1]
+    inverse = quaternion_pinv(A, _cutoff(A, evaluation))
+    evaluation.inverses[id(A)] = (A, inverse)           # holding A keeps its id from being reused
+    return inverse
 
 
 def L(A: QMatrix) -> QMatrix:
@@ -41,7 +94,15 @@ def R(A: QMatrix) -> QMatrix:
 
 
 def rank(A: QMatrix) -> int:
-    return quaternion_rank(A)
+    evaluation = _EVALUATION.get()
+    if evaluation is None or not A.tier.floating or 0 in A.shape:
+        return quaternion_rank(A)
+    known = evaluation.ranks.get(id(A))
+    if known is not None and known[0] is A:
+        return known[1]
+    value = quaternion_rank(A, _cutoff(A, evaluation))
+    evaluation.ranks[id(A)] = (A, value)
+    return value
 
 
 @dataclass
@@ -83,6 +144,17 @@ class TwoEquationSystem:
             "R_A3 C3 = 0": (R(self.A3) @ self.C3).is_zero(),
             "C3 L_B3 = 0": (self.C3 @ L(self.B3)).is_zero(),
             "R_A00 C00 L_B00 = 0": (R(self.A00) @ self.C00 @ L(self.B00)).is_zero(),
+        }
+
+    def condition_terms(self) -> dict[str, tuple[QMatrix, list[QMatrix]]]:
+        """The five conditions of :meth:`conditions` as ``(left-hand side, its terms)``: each holds when the
+        left-hand side is zero; a rounding tier compares its size with the terms' (numerical judgement)."""
+        return {
+            "R_A2 C2 = 0": (R(self.A2) @ self.C2, [self.C2]),
+            "C2 L_B2 = 0": (self.C2 @ L(self.B2), [self.C2]),
+            "R_A3 C3 = 0": (R(self.A3) @ self.C3, [self.C3]),
+            "C3 L_B3 = 0": (self.C3 @ L(self.B3), [self.C3]),
+            "R_A00 C00 L_B00 = 0": (R(self.A00) @ self.C00 @ L(self.B00), [self.C00]),
         }
 
     @property
@@ -175,6 +247,23 @@ class Theorem32:
             "(3.2) A0 D1 - B0 C1 = B1 C0 - A1 D0": (A0 @ D1 - B0 @ C1 - B1 @ C0 + A1 @ D0).is_zero(),
         }
         for name, value in self.inner.conditions().items():
+            out[f"(3.3) {name}"] = value
+        return out
+
+    def matrix_condition_terms(self) -> dict[str, tuple[QMatrix, list[QMatrix]]]:
+        """(3.1), (3.2), (3.3) as ``(left-hand side, its terms)`` (see :meth:`TwoEquationSystem.condition_terms`);
+        the keys are those of :meth:`matrix_conditions`."""
+        p = self.parts
+        A0, A1, B0, B1, C0, C1, D0, D1 = (p[k] for k in ("A0", "A1", "B0", "B1", "C0", "C1", "D0", "D1"))
+        a0d0, b0c0 = A0 @ D0, B0 @ C0
+        products = [A0 @ D1, B0 @ C1, B1 @ C0, A1 @ D0]
+        out = {
+            "(3.1) R_A0 B0 = 0": (R(A0) @ B0, [B0]),
+            "(3.1) D0 L_C0 = 0": (D0 @ L(C0), [D0]),
+            "(3.2) A0 D0 = B0 C0": (a0d0 - b0c0, [a0d0, b0c0]),
+            "(3.2) A0 D1 - B0 C1 = B1 C0 - A1 D0": (products[0] - products[1] - products[2] + products[3], products),
+        }
+        for name, value in self.inner.condition_terms().items():
             out[f"(3.3) {name}"] = value
         return out
 
@@ -291,6 +380,45 @@ def corollary35(A: DQMatrix, B: DQMatrix, eta: str):
         return (X + X.eta_conjugate(eta)).scale(Fraction(1, 2))        # exactly 1/2 in every tier
 
     return t32, conditions, general
+
+
+def corollary33_terms(A: DQMatrix, B: DQMatrix) -> dict[str, tuple[QMatrix, list[QMatrix]]]:
+    """Corollary 3.3's conditions (2) as ``(left-hand side, its terms)``, keys as in :func:`corollary33`."""
+    A0, A1, B0, B1 = A.standard, A.dual, B.standard, B.dual
+    B11 = B1 - A1 @ pinv(A0) @ B0
+    A2 = R(A0) @ (A1 @ L(A0))
+    C2 = R(A0) @ B11
+    return {"R_A0 B0 = 0": (R(A0) @ B0, [B0]), "R_A2 C2 = 0": (R(A2) @ C2, [C2])}
+
+
+def corollary34_terms(C: DQMatrix, D: DQMatrix) -> dict[str, tuple[QMatrix, list[QMatrix]]]:
+    """Corollary 3.4's conditions (2) as ``(left-hand side, its terms)``, keys as in :func:`corollary34`."""
+    C0, C1, D0, D1 = C.standard, C.dual, D.standard, D.dual
+    D11 = D1 - D0 @ pinv(C0) @ C1
+    B3 = (R(C0) @ C1) @ L(C0)
+    C3 = D11 @ L(C0)
+    return {"D0 L_C0 = 0": (D0 @ L(C0), [D0]), "C3 L_B3 = 0": (C3 @ L(B3), [C3])}
+
+
+def corollary35_terms(A: DQMatrix, B: DQMatrix, eta: str, t32: "Theorem32 | None" = None
+                      ) -> dict[str, tuple[QMatrix, list[QMatrix]]]:
+    """Corollary 3.5's conditions (3.17), (3.18) as ``(left-hand side, its terms)``, keys as in
+    :func:`corollary35` (``t32``: its Theorem 3.2 object, when already built)."""
+    if t32 is None:
+        t32 = theorem32(A, B, A.eta_conjugate(eta), B.eta_conjugate(eta))
+    inner = t32.inner
+    A0, A1, B0, B1 = A.standard, A.dual, B.standard, B.dual
+    a0e, a1e = A0.eta_conjugate(eta), A1.eta_conjugate(eta)
+    first = [A0 @ B0, B0 @ a0e]
+    second = [A0 @ B1, B0 @ a1e, B1 @ a0e, A1 @ B0]
+    return {
+        "(3.17) A0 B0 = B0 A0^eta*": (first[0] - first[1], first),
+        "(3.17) A0 B1 - B0 A1^eta* = B1 A0^eta* - A1 B0": (second[0] - second[1] - second[2] + second[3], second),
+        "(3.18) R_A0 B0 = 0": (R(A0) @ B0, [B0]),
+        "(3.18) R_A2 C2 = 0": (R(inner.A2) @ inner.C2, [inner.C2]),
+        "(3.18) R_{B2^eta*} C3 = 0": (R(inner.B2.eta_conjugate(eta)) @ inner.C3, [inner.C3]),
+        "(3.18) R_A00 C00 L_B00 = 0": (R(inner.A00) @ inner.C00 @ L(inner.B00), [inner.C00]),
+    }
 
 
 # --- brute force: the real linear system ---------------------------------------------------------

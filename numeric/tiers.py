@@ -581,6 +581,65 @@ def _flint_rows(matrix: np.ndarray) -> list[list[Any]]:
     return [[value for value in row] for row in matrix]
 
 
+def _integer_solve(gram: flint.fmpz_mat, rhs: flint.fmpz_mat) -> tuple[flint.fmpz_mat, flint.fmpz]:
+    """``(Y, D)`` with ``gram^-1 rhs = Y / D`` for an invertible integer ``gram`` and integer ``rhs``:
+    flint's p-adic (Dixon) solve, its fractions brought over one common denominator ``D``, so the
+    products that follow stay integer (no gcd per entry and per operation)."""
+    solution = gram.solve(rhs)
+    rows, cols = solution.nrows(), solution.ncols()
+    entries = [solution[i, j] for i in range(rows) for j in range(cols)]
+    D = _common_denominator(entries)
+    return flint.fmpz_mat(rows, cols, [v.p * (D // v.q) for v in entries]), D
+
+
+class _Reduced:
+    """An exact matrix as ``M = (K E) / d``: ``K`` an integer flint matrix of its distinct nonzero
+    columns (distinct up to sign), ``E`` the 0/±1 matrix that puts them back, ``d`` a common
+    denominator (issue #20).
+
+    Column ``j`` of ``M`` is ``sign[j] * K[:, index[j]] / d`` (``index[j] = -1``: a zero column), and
+    ``sizes[t]`` counts the columns of class ``t``, so ``E E^T = diag(sizes)``.  ``E`` has full row
+    rank, hence ``rank M = rank K``, and when ``K`` has full column rank ``M = K E`` is a full-rank
+    factorization: ``M^+ = E^T diag(sizes)^-1 K^+ d``.  The Hermitian system ``M P`` of paper axyb
+    (P the projector onto Hermitian pairs) has equal columns for the (u, v) and (v, u) entries and
+    zero columns for the antisymmetric diagonals, so there ``K`` is 8n^2 x (8n^2 - 4n) instead of
+    8n^2 x 16n^2, and of full column rank on generic input.
+    """
+
+    __slots__ = ("K", "d", "index", "sign", "sizes")
+
+    def __init__(self, tier: "ExactTier", matrix: np.ndarray):
+        rows, cols = matrix.shape
+        values = map(tier.scalar, np.asarray(matrix, dtype=object).ravel().tolist())
+        nonzero = [(i, v) for i, v in enumerate(values) if v]
+        d = _common_denominator([v for _, v in nonzero])
+        columns: dict[int, list] = {}
+        for i, v in nonzero:                       # row-major: each column's entries by increasing row
+            row, col = divmod(i, cols)
+            columns.setdefault(col, []).append((row, v.p * (d // v.q)))
+        classes: dict[tuple, int] = {}
+        representatives: list[list] = []
+        index, sign, sizes = [-1] * cols, [0] * cols, []
+        for col in range(cols):
+            entries = columns.get(col)
+            if not entries:
+                continue
+            flip = entries[0][1] < 0               # the class key has a positive first entry
+            key = tuple((row, -v if flip else v) for row, v in entries)
+            t = classes.get(key)
+            if t is None:
+                t = classes[key] = len(representatives)
+                representatives.append(key)
+                sizes.append(0)
+            index[col], sign[col] = t, (-1 if flip else 1)
+            sizes[t] += 1
+        K = flint.fmpz_mat(rows, len(representatives))
+        for t, key in enumerate(representatives):
+            for row, v in key:
+                K[row, t] = v
+        self.K, self.d, self.index, self.sign, self.sizes = K, d, index, sign, sizes
+
+
 class ExactTier(Tier):
     """Rationals through python-flint ``fmpq``; ranks and pseudoinverses are exact."""
 
@@ -612,6 +671,8 @@ class ExactTier(Tier):
     def scalar(self, value: Any) -> flint.fmpq:
         if isinstance(value, flint.fmpq):
             return value
+        if isinstance(value, flint.fmpz):
+            return flint.fmpq(value)
         fraction = to_fraction(value)
         return flint.fmpq(fraction.numerator, fraction.denominator)
 
@@ -626,6 +687,19 @@ class ExactTier(Tier):
                 out[i, j] = matrix[i, j]
         return out
 
+    def integer_scaled(self, array: np.ndarray) -> tuple[np.ndarray, flint.fmpz]:
+        """``(Z, d)`` with ``array = Z / d``: ``Z`` an array of the same shape holding integers (as
+        fmpq), ``d`` the least common denominator, for fraction-free products.
+
+        >>> Z, d = EXACT.integer_scaled(EXACT.asarray([["1/2", "-2/3"]]))
+        >>> Z.tolist(), d
+        ([[3, -4]], 6)
+        """
+        values = [self.scalar(v) for v in np.asarray(array, dtype=object).flat]
+        d = _common_denominator(values)
+        scaled = [flint.fmpq(v.p * (d // v.q)) for v in values]
+        return np.array(scaled, dtype=object).reshape(np.shape(array)), d
+
     def to_integer(self, matrix: np.ndarray) -> tuple[flint.fmpz_mat, flint.fmpz]:
         """``(Z, d)`` with ``matrix = Z / d``, ``Z`` an integer flint matrix (fraction-free work)."""
         rows, cols = matrix.shape
@@ -639,24 +713,85 @@ class ExactTier(Tier):
         return flint.fmpz_mat(rows, cols, entries), d
 
     def rank(self, matrix: np.ndarray, tol: float | None = None) -> int:
-        """Exact rank over Q.  The rank modulo the prime ``2^61 - 1`` is a lower bound (a nonzero
-        minor mod p is nonzero over Z); when it is already ``min(rows, cols)`` it is the rank,
-        otherwise the fraction-free rank over Z decides."""
+        """Exact rank over Q.  Zero columns and columns equal up to sign to an earlier one are
+        dropped first (:class:`_Reduced`: the rank is that of the distinct columns ``K``).  The rank
+        of ``K`` modulo the prime ``2^61 - 1`` is a lower bound (a nonzero minor mod p is nonzero
+        over Z); when it is already ``min(rows, cols)`` of ``K`` it is the rank, otherwise the
+        fraction-free rank over Z decides."""
         if matrix.size == 0:
             return 0
-        integer, _ = self.to_integer(matrix)
+        integer = _Reduced(self, matrix).K
+        if integer.ncols() == 0:
+            return 0
         modular = flint.nmod_mat(integer, _RANK_PRIME).rank()
-        if modular == min(matrix.shape):
+        if modular == min(integer.nrows(), integer.ncols()):
             return int(modular)
         return int(integer.rank())
 
     def min_norm_solve(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
         """Exact ``matrix^+ rhs`` by fraction-free flint linear algebra (no pseudoinverse formed).
 
+        The matrix is first written ``M = K E / d`` (:class:`_Reduced`: common denominator ``d``,
+        ``K`` its distinct nonzero columns up to sign, ``E`` a 0/±1 matrix with
+        ``E E^T = W = diag(sizes)``).  The rank of ``K`` modulo a word-size prime decides, with
+        certainty, between
+
+        * ``K`` of full row rank (so is ``M``): ``M^+ b = d E^T K^T (K W K^T)^-1 b``;
+        * ``K`` of full column rank: ``M = K E`` is a full-rank factorization,
+          ``M^+ b = d E^T W^-1 (K^T K)^-1 K^T b``;
+
+        each by one integer Gram solve (flint's p-adic solver), the fractions over one common
+        denominator so the products around it stay integer.  Otherwise (rank-deficient, or the
+        prime divides a minor): :meth:`min_norm_solve_factored`.  The minimal-norm least-squares
+        solution is unique, so every route gives the same rationals; ``pinv`` stays the
+        independent reference (tests compare the three).
+        """
+        rows, cols = matrix.shape
+        if matrix.size == 0:
+            return self.zeros((cols, rhs.shape[1]))
+        reduced = _Reduced(self, matrix)
+        K = reduced.K
+        k = K.ncols()
+        if k == 0:
+            return self.zeros((cols, rhs.shape[1]))
+        b, db = self.to_integer(rhs)                     # rhs = b / db
+        modular = int(flint.nmod_mat(K, _RANK_PRIME).rank())
+        KT = K.transpose()
+        weights = reduced.sizes
+        if modular == rows and rows <= k:
+            KW = K
+            if any(w != 1 for w in weights):             # K W: column t times its class size
+                KW = flint.fmpz_mat(K)
+                for t, w in enumerate(weights):
+                    if w != 1:
+                        for r in range(rows):
+                            KW[r, t] = K[r, t] * w
+            Y, D = _integer_solve(KW * KT, b)
+            top = KT * Y                                  # M^+ b = d E^T (K^T Y) / (D db)
+            divisor = [D * db] * k
+        elif modular == k and k <= rows:
+            top, D = _integer_solve(KT * K, KT * b)       # M^+ b = d E^T W^-1 H / (D db)
+            divisor = [D * db * w for w in weights]
+        else:
+            return self.min_norm_solve_factored(matrix, rhs)
+        d = reduced.d
+        out = self.zeros((cols, rhs.shape[1]))
+        for j, (t, s) in enumerate(zip(reduced.index, reduced.sign)):
+            if t < 0:
+                continue
+            for c in range(rhs.shape[1]):
+                value = top[t, c]
+                if value:
+                    out[j, c] = flint.fmpq(value * d if s > 0 else -value * d, divisor[t])
+        return out
+
+    def min_norm_solve_factored(self, matrix: np.ndarray, rhs: np.ndarray, tol: float | None = None) -> np.ndarray:
+        """Exact ``matrix^+ rhs`` without the column reduction of :meth:`min_norm_solve` (the
+        route before issue #20, kept for rank-deficient systems and as a reference in the tests).
+
         Full row rank: ``M^T (M M^T)^-1 b``; full column rank: ``(M^T M)^-1 M^T b``; otherwise
         the full-rank factorization ``M = F G`` from the integer rref, ``G^+ F^+ b`` with
-        ``G^+ = G^T (G G^T)^-1`` and ``F^+ = (F^T F)^-1 F^T``.  ``pinv`` stays the independent
-        reference (tests compare the two).
+        ``G^+ = G^T (G G^T)^-1`` and ``F^+ = (F^T F)^-1 F^T``.
         """
         rows, cols = matrix.shape
         if matrix.size == 0:

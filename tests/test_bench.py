@@ -22,7 +22,8 @@ def test_quick_bench_writes_results_and_plot(tmp_path):
     assert (tmp_path / "axyb.png").stat().st_size > 10_000
     assert all(record["status"] == "ok" for record in document["measurements"])
     verdicts = {target["id"]: target["verdict"] for target in document["targets"]}
-    assert len(verdicts) == 7 and set(verdicts.values()) <= {"PASS", "FAIL", "SKIPPED"}
+    assert len(verdicts) == 10 and set(verdicts.values()) <= {"PASS", "FAIL", "SKIPPED"}
+    assert verdicts["command64"] == "SKIPPED" and verdicts["command8"] in ("PASS", "FAIL")   # row 7, issue #20
     assert verdicts["speedup16"] == "SKIPPED"              # n = 16 is not part of --quick
     rows = document["comparisons"]["dense_vs_structured_rows"]
     assert rows and all(row["rel_difference"] <= 1e-10 for row in rows)

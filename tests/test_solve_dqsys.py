@@ -505,7 +505,10 @@ def _bad_cases(tmp: Path) -> dict:
                       ["missing matrix D", "C"]),
         "eta-missing": (["dqsys-eta", "--input", _write(tmp / "e.txt", "A = [1]\nB = [1]\n")], ["--eta"]),
         "eta-for-dqsys": (["dqsys", "--eta", "i", "--input", EX41], ["--eta", "dqsys-eta"]),
-        "tier-float64": (["dqsys", "--input", EX41, "--tier", "float64"], ["exact", "float64"]),
+        "structured-exact": (["dqsys", "--input", EX41, "--method", "structured"], ["--method", "float64", "exact"]),
+        "ball-too-large": (["dqsys", "--tier", "ball", "--input", _write(tmp / "bigball.json", json.dumps(
+            {"schema": "dqverify.problem/1", "matrices": {"A": [[one] * 9] * 9, "B": [[one] * 9] * 9}}))],
+            ["648", "600", "ball"]),
         "non-conforming": (["dqsys", "--input", _write(tmp / "sizes.json", json.dumps(
             {"schema": "dqverify.problem/1", "matrices": {"A": [[one, one]], "B": [[one]], "C": [[one], [one]],
                                                           "D": [[one], [one]]}}))],
@@ -518,7 +521,7 @@ def _bad_cases(tmp: Path) -> dict:
     }
 
 
-@pytest.mark.parametrize("case", ["missing-D", "eta-missing", "tier-float64", "non-conforming"])
+@pytest.mark.parametrize("case", ["missing-D", "eta-missing", "structured-exact", "non-conforming"])
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, case):
     argv, words = _bad_cases(tmp_path)[case]
     target = tmp_path / "new.json"
@@ -532,8 +535,8 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, case):
     assert out.stdout == "" and not target.exists()
 
 
-@pytest.mark.parametrize("case", ["missing-D", "eta-missing", "eta-for-dqsys", "tier-float64", "non-conforming",
-                                  "not-eta-hermitian", "too-large"])
+@pytest.mark.parametrize("case", ["missing-D", "eta-missing", "eta-for-dqsys", "structured-exact", "non-conforming",
+                                  "not-eta-hermitian", "too-large", "ball-too-large"])
 def test_bad_input_raises_usage_error_in_process(tmp_path, case):
     argv, words = _bad_cases(tmp_path)[case]
     with pytest.raises(UsageError) as info:
