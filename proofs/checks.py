@@ -23,6 +23,7 @@ __all__ = [
     "sampled_check",
     "size_grid",
     "Tally",
+    "PAIR_CASES",
     "entries_of",
 ]
 
@@ -252,14 +253,76 @@ def _replay_fields(counterexample: Any, size_names: str) -> tuple[tuple[int, ...
     return tuple(sizes), identity
 
 
+#: The four ways the two sides of a pair "P <=> Q" can come out on one instance.
+PAIR_CASES = ("both hold", "both fail", "only the left side holds", "only the right side holds")
+
+
 @dataclass
 class Tally:
-    """Counts per kind of sampled instance (every check records how many of each it ran)."""
+    """Counts per kind of sampled instance (every check records how many of each it ran).
+
+    ``index`` is the number of the instance being built (0, 1, ...).  :func:`sampled_check` sets it
+    before each call of the sampler, and a replay sets it to the stored index, so a sampler that
+    chooses its kind of instance by :meth:`cycle` (a function of the index alone) rebuilds the
+    same instance on replay.  ``pairs`` records both sides of every equivalence "P <=> Q" that
+    the sampler tested (:meth:`pair`).
+
+    >>> tally = Tally(index=4)
+    >>> tally.cycle(("consistent", "inconsistent"))
+    'consistent'
+    >>> tally.pair("P <=> Q", True, True), tally.pair("P <=> Q", False, False)
+    (True, True)
+    >>> tally.uncovered()
+    []
+    >>> Tally(pairs={"P <=> Q": {"both hold": 3}}).uncovered()
+    ['P <=> Q: the left side was never seen false, the right side was never seen false']
+    """
 
     counts: dict[str, int] = field(default_factory=dict)
+    index: int = 0
+    pairs: dict[str, dict[str, int]] = field(default_factory=dict)
 
     def add(self, kind: str) -> None:
         self.counts[kind] = self.counts.get(kind, 0) + 1
+
+    def cycle(self, kinds: Sequence[Any]) -> Any:
+        """``kinds[index % len(kinds)]``: the kind of this instance, the same on a replay."""
+        return kinds[self.index % len(kinds)]
+
+    def pair(self, name: str, left: bool, right: bool) -> bool:
+        """Record the truth of both sides of the pair ``name`` (``"P <=> Q"``); return whether they agree.
+
+        A sampled check with pairs is CONFIRMED only when, for every pair, each side was seen
+        true and seen false (otherwise it is VACUOUS for the missing side, see :meth:`uncovered`).
+        """
+        left, right = bool(left), bool(right)
+        case = PAIR_CASES[0] if left and right else PAIR_CASES[1] if not (left or right) else \
+            PAIR_CASES[2] if left else PAIR_CASES[3]
+        row = self.pairs.setdefault(name, {c: 0 for c in PAIR_CASES})
+        row[case] = row.get(case, 0) + 1
+        return left == right
+
+    def uncovered(self, required: Sequence[str] = ()) -> list[str]:
+        """Every pair with a side never seen true or never seen false, and every ``required`` pair never tested."""
+        out = [f"{name}: never tested" for name in required if name not in self.pairs]
+        for name, row in self.pairs.items():
+            seen = {"left true": row.get(PAIR_CASES[0], 0) + row.get(PAIR_CASES[2], 0),
+                    "left false": row.get(PAIR_CASES[1], 0) + row.get(PAIR_CASES[3], 0),
+                    "right true": row.get(PAIR_CASES[0], 0) + row.get(PAIR_CASES[3], 0),
+                    "right false": row.get(PAIR_CASES[1], 0) + row.get(PAIR_CASES[2], 0)}
+            missing = [f"the {side.split()[0]} side was never seen {side.split()[1]}" for side, n in seen.items() if not n]
+            if missing:
+                out.append(f"{name}: {', '.join(missing)}")
+        return out
+
+
+def _tally_before(counterexample: dict) -> dict[str, int]:
+    """The stored tally counts before the instance was built (``"tally_before"``), checked."""
+    stored = counterexample.get("tally_before", {})
+    if not (isinstance(stored, dict) and all(isinstance(k, str) and isinstance(v, int) and not isinstance(v, bool)
+                                             for k, v in stored.items())):
+        raise ValueError("the counterexample's \"tally_before\" is not an object of counts")
+    return dict(stored)
 
 
 def sampled_check(
@@ -270,12 +333,21 @@ def sampled_check(
     label: str,
     describe: str,
     required_kinds: Sequence[str] = (),
+    required_pairs: Sequence[str] = (),
 ) -> Callable[[CheckContext], CheckResult]:
     """Run ``sample`` on independent seeded instances.
 
     ``sample`` returns ``None`` when the instance agrees with the claim, or a
     counterexample dict.  It records in the tally what kind of instance it built; if a kind
-    named in ``required_kinds`` never occurs, the check is VACUOUS for that part.
+    named in ``required_kinds`` never occurs, the check is VACUOUS for that part.  Pairs
+    "P <=> Q" recorded with :meth:`Tally.pair` must each have had both sides seen true and
+    seen false, and every name in ``required_pairs`` must have been recorded; otherwise the
+    check is VACUOUS for the missing side.
+
+    Instance ``index`` draws from ``np.random.default_rng([base, index])`` and sees
+    ``tally.index == index``; a stored counterexample keeps ``"seed": [base, index]`` and the
+    tally counts before it was built (``"tally_before"``), so its replay rebuilds the same
+    instance even for a sampler that reads the running counts.
     """
 
     def run(context: CheckContext) -> CheckResult:
@@ -285,23 +357,33 @@ def sampled_check(
         scope = f"{count} seeded instances ({describe}), base seed {base}"
         for index in range(count):
             rng = np.random.default_rng([base, index])
+            before = dict(tally.counts)
+            tally.index = index
             counter = sample(rng, tally)
             if counter is not None:
                 counter = dict(counter)
-                counter.update({"seed": [base, index]})
+                counter.update({"seed": [base, index], "tally_before": before})
                 what = counter.get("part", "the statement fails")
-                return CheckResult("refuted", scope, method, {"counts": dict(tally.counts)}, counter, index + 1,
+                evidence = {"counts": dict(tally.counts)}
+                if tally.pairs:
+                    evidence["pairs"] = {k: dict(v) for k, v in tally.pairs.items()}
+                return CheckResult("refuted", scope, method, evidence, counter, index + 1,
                                    f"{what} (seeded instance {index})")
         missing = [k for k in required_kinds if tally.counts.get(k, 0) == 0]
+        uncovered = tally.uncovered(required_pairs)
         evidence = {"counts": dict(tally.counts), "base_seed": base}
-        if missing:
-            return CheckResult("vacuous", scope, method, evidence, None, count,
-                               f"no instance of kind {', '.join(missing)}")
-        return CheckResult("confirmed", scope + "; counts " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.counts.items())),
-                           method, evidence, None, count)
+        if tally.pairs:
+            evidence["pairs"] = {k: dict(v) for k, v in tally.pairs.items()}
+        if missing or uncovered:
+            reasons = ([f"no instance of kind {', '.join(missing)}"] if missing else []) + \
+                      [f"pair {u}" for u in uncovered]
+            return CheckResult("vacuous", scope, method, evidence, None, count, "; ".join(reasons))
+        covered = f"; {len(tally.pairs)} pair(s), each side seen true and false" if tally.pairs else ""
+        return CheckResult("confirmed", scope + "; counts " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.counts.items()))
+                           + covered, method, evidence, None, count)
 
     def replay(counterexample: dict) -> CheckResult:
-        """Re-run the one seeded instance ``np.random.default_rng([base, index])``."""
+        """Re-run the one seeded instance ``np.random.default_rng([base, index])`` with ``tally.index = index``."""
         if not isinstance(counterexample, dict):
             raise ValueError("a counterexample is a JSON object")
         seed = counterexample.get("seed")
@@ -309,14 +391,14 @@ def sampled_check(
                 and all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 64 for v in seed)):
             raise ValueError("the counterexample has no valid \"seed\": need [base, index], two non-negative integers")
         base, index = seed
-        tally = Tally()
+        tally = Tally(counts=_tally_before(counterexample), index=index)
         counter = sample(np.random.default_rng([base, index]), tally)
         scope = f"replay of seeded instance {index} ({describe}), base seed {base}"
         evidence = {"counts": dict(tally.counts), "base_seed": base}
         if counter is None:
             return CheckResult("confirmed", scope, method, evidence, None, 1)
         counter = dict(counter)
-        counter["seed"] = [base, index]
+        counter.update({"seed": [base, index], "tally_before": _tally_before(counterexample)})
         what = counter.get("part", "the statement fails")
         return CheckResult("refuted", scope, method, evidence, counter, 1, f"{what} (seeded instance {index})")
 

@@ -3,13 +3,14 @@
 Topic modules: :mod:`.representations` (Section 2: psi, psi^c, the semi-tensor product, V_r/V_c),
 :mod:`.theorems` (Problems 1.1-1.2 and Section 3: H-representations, Theorems 3.4-3.6),
 :mod:`.algorithms` (Section 4: Algorithms 4.1 and 4.3 in every tier), :mod:`.examples`
-(Examples 4.2 and 4.4), :mod:`.instances` (the instance generators they share).
+(Examples 4.2 and 4.4, with their mutants), :mod:`.instances` (the instance generators they share),
+:mod:`.mutants` (the mutants of every other statement, attached to the claims here).
 """
 from __future__ import annotations
 
 from dqverify.proofs.model import Claim
 
-from . import algorithms, examples, representations, theorems
+from . import algorithms, examples, mutants, representations, theorems
 
 __all__ = ["NUMBERED_STATEMENTS", "claims"]
 
@@ -24,4 +25,4 @@ def claims() -> list[Claim]:
     everything = [*representations.claims(), *theorems.claims(), *algorithms.claims(), *examples.claims()]
     order = {label: index for index, label in enumerate(NUMBERED_STATEMENTS)}
     everything.sort(key=lambda c: order[c.label])           # stable: parts keep their order
-    return everything
+    return mutants.attach(everything)

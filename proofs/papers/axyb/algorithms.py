@@ -15,13 +15,15 @@ from dqverify.proofs.checks import sampled_check
 from dqverify.proofs.model import Check, Claim, Verdict
 
 from .instances import axyb_instance, hermitian_instance, instance_record
-from .theorems import printed_formula_7_sample, thm36_11_sample
+from .theorems import printed_formula_7_sample, thm36_11_sample, thm36_11_witness
 
 __all__ = ['claims']
 
 # --- Algorithms 4.1 and 4.3 in every tier ------------------------------------------------------
 
-_TIERS = (FLOAT64, mp_tier(40), ball_tier(200))
+#: (label in the tallies, tier, decimal digits its answer must agree to: float64 8, mp its 40 less
+#: 10; a ball must enclose the exact answer instead)
+_TIERS = (("float64", FLOAT64, 8), ("mp", mp_tier(40), 30), ("ball", ball_tier(200), None))
 
 
 def _tiers_sample(hermitian: bool):
@@ -41,18 +43,17 @@ def _tiers_sample(hermitian: bool):
         if not (z == truth).all():
             return {"part": "exact tier equals the brute-force minimal-norm solution", **record}
         solver = solve_axyb_hermitian if hermitian else solve_axyb
-        for tier in _TIERS:
+        for label, tier, needed in _TIERS:
             other = solver(A.to_tier(tier), B.to_tier(tier), C.to_tier(tier))
-            if tier.name == "ball":
+            if tier.encloses:
                 for ours, ref in ((other.X, exact.X), (other.Y, exact.Y)):
                     for ball, value in zip(ours.data.flat, ref.data.flat):
                         if not tier.contains(ball, value):
                             return {"part": "ball tier encloses the exact solution", **record}
                 continue
             digits = min(agreement_digits(other.X, exact.X), agreement_digits(other.Y, exact.Y))
-            tally.counts.setdefault(f"min digits {tier.name}", 99)
-            tally.counts[f"min digits {tier.name}"] = min(tally.counts[f"min digits {tier.name}"], int(digits))
-            needed = 8 if tier.name == "float64" else tier.dps - 10
+            tally.counts.setdefault(f"min digits {label}", 99)
+            tally.counts[f"min digits {label}"] = min(tally.counts[f"min digits {label}"], int(digits))
             if digits < needed:
                 return {"part": f"{tier.describe()} agrees with exact to {needed} digits", **record,
                         "digits": digits}
@@ -85,7 +86,9 @@ def _algorithms() -> list[Claim]:
               reading="The algorithm outputs (11), so it inherits the non-minimality of (11).",
               checks=(Check("Algorithm 4.3 output is F^R-minimal", "exact",
                             sampled_check(thm36_11_sample, 12, 4, "exact", "axyb:alg4.3",
-                                          "n = 2, rank-deficient, consistent")),)),
+                                          "n = 2, rank-deficient, consistent")),
+                      Check("Algorithm 4.3 output on a constructed instance", "exact", thm36_11_witness,
+                            "The constructed counterexample of Theorem 3.6 (11).")),),
         Claim(id="axyb:alg4.3/corrected", title="Algorithm 4.3 with the F^R-minimal formula, in every tier",
               statement=r"Algorithm 4.3 with (11) replaced by $z=(MP)^\dagger\psi^c(V_r(C))$ returns the minimal "
                         r"$F^R$-norm Hermitian solution (least squares when (9) fails).",

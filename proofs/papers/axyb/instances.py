@@ -11,7 +11,8 @@ from dqverify.proofs.checks import Tally, symbolic_identity_check
 from dqverify.proofs.model import Check
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
 
-__all__ = ["sym", "to_symbolic", "from_sympy", "axyb_instance", "hermitian_instance", "instance_record"]
+__all__ = ["sym", "to_symbolic", "from_sympy", "axyb_instance", "axyb_instance_of_kind", "hermitian_instance",
+           "instance_record"]
 
 
 def sym(name, description, build, full, quick, size_names, role="decide"):
@@ -43,6 +44,43 @@ def axyb_instance(rng, tally: Tally, max_size: int = 3, consistent: bool | None 
         C = A @ DQMatrix.random_integer(n, p, rng) - DQMatrix.random_integer(m, n, rng) @ B
     else:
         C = DQMatrix.random_integer(m, p, rng)
+    tally.add("rank deficient" if deficient else "generic rank")
+    return A, B, C
+
+
+def _unimodular(rng, size: int) -> DQMatrix:
+    """A random real integer matrix of determinant 1 (unit lower times unit upper triangular)."""
+    lower = np.tril(rng.integers(-1, 2, size=(size, size)), -1) + np.eye(size, dtype=int)
+    upper = np.triu(rng.integers(-1, 2, size=(size, size)), 1) + np.eye(size, dtype=int)
+    data = np.zeros((8, size, size), dtype=object)
+    data[0] = (lower @ upper).astype(object)
+    return DQMatrix(EXACT.asarray(data), EXACT)
+
+
+def axyb_instance_of_kind(rng, tally: Tally, kind: str, max_size: int = 3):
+    """An instance that *is* of ``kind``: ``"consistent"`` (C = A X0 - Y0 B; A or B rank-deficient on
+    purpose half the time) or ``"inconsistent"``, for certain: A = P [A'; 0] and B = [B' 0] Q with P, Q
+    real unimodular, so that entry (m, p) of P^-1 (AX - YB) Q^-1 vanishes for every X, Y, and
+    C = A X0 - Y0 B + P E_mp Q.  Use with ``tally.cycle(("consistent", "inconsistent"))``, so that both
+    kinds occur whatever the seed."""
+    m, n, p = (int(v) for v in rng.integers(1, max_size + 1, size=3))
+    if kind == "inconsistent":
+        A_hat = DQMatrix(np.concatenate([DQMatrix.random_integer(m - 1, n, rng).data,
+                                         EXACT.zeros((8, 1, n))], axis=1), EXACT) if m > 1 else DQMatrix.zeros(1, n)
+        B_hat = DQMatrix(np.concatenate([DQMatrix.random_integer(n, p - 1, rng).data,
+                                         EXACT.zeros((8, n, 1))], axis=2), EXACT) if p > 1 else DQMatrix.zeros(n, 1)
+        P, Q = _unimodular(rng, m), _unimodular(rng, p)
+        A, B = P @ A_hat, B_hat @ Q
+        corner = EXACT.zeros((8, m, p))
+        corner[0, m - 1, p - 1] = EXACT.scalar(1)
+        C = A @ DQMatrix.random_integer(n, p, rng) - DQMatrix.random_integer(m, n, rng) @ B + \
+            P @ DQMatrix(corner, EXACT) @ Q
+        deficient = m <= n or p <= n
+    else:
+        deficient = bool(rng.integers(0, 2))
+        A = random_low_rank(rng, m, n, int(rng.integers(0, min(m, n))) if deficient else None)
+        B = random_low_rank(rng, n, p, int(rng.integers(0, min(n, p))) if deficient and rng.integers(0, 2) else None)
+        C = A @ DQMatrix.random_integer(n, p, rng) - DQMatrix.random_integer(m, n, rng) @ B
     tally.add("rank deficient" if deficient else "generic rank")
     return A, B, C
 

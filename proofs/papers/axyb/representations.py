@@ -1,9 +1,12 @@
 """Paper axyb: Y. Zhang, Y. Li, R. Tao, T. Wang, "Solving dual quaternion matrix equation
 AX - YB = C", Filomat (2025) (``../shared/papers/000_012be04306e63811.txt``).
 
-Section 2 is decided here: symbolically with generic symbols over size grids (each check
-states its grid), corroborated exactly on seeded random integer instances with the
-independent numeric implementation.  Sections 1 and 3 are in :mod:`.theorems`, Section 4 in
+Section 2 is decided here: for every size, by reduction to the structure constants
+(:mod:`dqverify.symbolic.reduction`, each check names the standard lemma it assumes), with
+the symbolic proofs over size grids (each check states its grid) and exact seeded random
+integer instances of the independent numeric implementation as corroborating evidence.
+Where no finite reduction exists the grid check decides, and its scope says so.
+Sections 1 and 3 are in :mod:`.theorems`, Section 4 in
 :mod:`.algorithms` and :mod:`.examples`.
 """
 from __future__ import annotations
@@ -13,9 +16,11 @@ import sympy
 from dqverify.numeric import EXACT, DQMatrix
 from dqverify.proofs.checks import SymbolicCase, Tally, fraction_rows, sampled_check, size_grid, symbolic_identity_check
 from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.reduction_checks import grid_only, reduction_check
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
 from dqverify.symbolic import QuaternionMatrix as SQ
 from dqverify.symbolic import hamilton_product
+from dqverify.symbolic import reduction as reductions
 
 __all__ = ['claims']
 
@@ -27,9 +32,21 @@ def _grid(arity: int) -> tuple[list, list]:
     return size_grid(FULL, arity), size_grid(QUICK, arity)
 
 
-def _symbolic(name: str, description: str, build, arity: int, size_names: str, role: str = "decide") -> Check:
-    full, quick = _grid(arity)
-    return Check(name, "symbolic", symbolic_identity_check(build, full, quick, size_names, name), description, role)
+def _symbolic(name: str, description: str, build, arity: int, size_names: str, role: str = "decide",
+              no_reduction: str = "", full: list | None = None) -> Check:
+    """A grid check; ``no_reduction`` gives the reason no finite reduction exists (said in its scope)."""
+    grid, quick = _grid(arity)
+    full = grid if full is None else full
+    run = symbolic_identity_check(build, full, quick, size_names, name)
+    return Check(name, "symbolic", grid_only(run, no_reduction) if no_reduction else run, description, role)
+
+
+def _reduction(name: str, description: str, build) -> Check:
+    """The deciding check for every size: ``build(structure)`` is a reduction of :mod:`dqverify.symbolic.reduction`."""
+    return reduction_check(name, description, build)
+
+
+_GRID = "the grid proof, kept as independent evidence"
 
 
 # --- Definition 2.1 -------------------------------------------------------------------------
@@ -69,8 +86,12 @@ def _def21() -> Claim:
             _symbolic("printed pattern is the left-regular representation",
                       "The printed 4x4 block pattern equals the matrix of p -> qp (Hamilton product written out).",
                       _build_left_regular, 0, "none"),
+            _reduction("psi^c is the first column block, every size",
+                       "psi(X) = sum_c E_c (x) X_c, so its first block column is sum_c (E_c e_1) (x) X_c: "
+                       "E_c e_1 = e_c for the 8 units.", reductions.definition_21),
             _symbolic("psi^c is the first column block",
-                      "psi^c(X) equals the first n columns of psi(X).", _build_psi_c_block, 2, "m, n"),
+                      "psi^c(X) equals the first n columns of psi(X); " + _GRID, _build_psi_c_block, 2, "m, n",
+                      role="corroborate"),
         ),
     )
 
@@ -150,12 +171,20 @@ def _thm22() -> Claim:
         hypotheses=("X, Y are m x n", "Z is n x p", "lambda is real"),
         uses=("axyb:def2.1",),
         checks=(
-            _symbolic("(1) additivity of psi", "generic X, Y", _build_psi_sum, 2, "m, n"),
-            _symbolic("(1) homogeneity of psi", "generic X and a real symbol lambda", _build_psi_scale, 2, "m, n"),
-            _symbolic("(1) multiplicativity of psi", "generic X, Z", _build_psi_product, 3, "m, n, p"),
-            _symbolic("(2) additivity of psi^c", "generic X, Y", _build_psic_sum, 2, "m, n"),
-            _symbolic("(2) homogeneity of psi^c", "generic X, lambda", _build_psic_scale, 2, "m, n"),
-            _symbolic("(2) psi^c(XZ) = psi(X) psi^c(Z)", "generic X, Z", _build_psic_product, 3, "m, n, p"),
+            _reduction("(1), (2) for every size, by the structure constants",
+                       "psi(X) = sum_c E_c (x) X_c and XZ = sum_{c,d} (u_c u_d) X_c Z_d: the six identities reduce to "
+                       "E_c E_d = sum_e T_cde E_e (64 among 8x8 matrices), E_c e_d = T_cd (64 columns) and linearity.",
+                       reductions.theorem_22),
+            _symbolic("(1) additivity of psi", "generic X, Y", _build_psi_sum, 2, "m, n", role="corroborate"),
+            _symbolic("(1) homogeneity of psi", "generic X and a real symbol lambda", _build_psi_scale, 2, "m, n",
+                      role="corroborate"),
+            _symbolic("(1) multiplicativity of psi", "generic X, Z", _build_psi_product, 3, "m, n, p",
+                      role="corroborate"),
+            _symbolic("(2) additivity of psi^c", "generic X, Y", _build_psic_sum, 2, "m, n", role="corroborate"),
+            _symbolic("(2) homogeneity of psi^c", "generic X, lambda", _build_psic_scale, 2, "m, n",
+                      role="corroborate"),
+            _symbolic("(2) psi^c(XZ) = psi(X) psi^c(Z)", "generic X, Z", _build_psic_product, 3, "m, n, p",
+                      role="corroborate"),
             Check("all six identities, exact random instances", "exact",
                   sampled_check(_numeric_psi_sample, 40, 8, "exact", "axyb:thm2.2/exact",
                                 "integer entries in [-3, 3], m, n, p uniform in 1..5, numeric engine"),
@@ -183,7 +212,10 @@ def _thm23() -> Claim:
         reading="Both sides are non-negative, so the check compares their squares; ||Q||_F^2 is computed as "
                 "Re tr(Q Q^H) with the quaternion product, independently of the entries of psi^c.",
         uses=("axyb:def2.1",),
-        checks=(_symbolic("squared norms agree", "generic X", _build_norm, 2, "m, n"),),
+        checks=(_reduction("squared norms agree for every size",
+                           "Re tr(Q Q^H) = sum_{c,d} Re(e_c conj(e_d)) tr(Q_c Q_d^T) against tr(psi^c(X)^T psi^c(X)) = "
+                           "sum_{c,d} (e_c . e_d) tr(X_c^T X_d): one identity per pair {c, d}.", reductions.theorem_23),
+                _symbolic("squared norms agree", "generic X; " + _GRID, _build_norm, 2, "m, n", role="corroborate")),
     )
 
 
@@ -228,9 +260,14 @@ def _def24() -> Claim:
         reading="The definition is checked for well-formedness: our STPs equal the printed Kronecker formulas "
                 "built with sympy.kronecker_product, and the stated reduction when n = p holds.",
         checks=(
-            _symbolic("STP equals the printed Kronecker formula", "q = 2, generic A, B", _build_stp_kron, 3, "m, n, p"),
-            _symbolic("STP reduces to the product when n = p", "generic A (m x n), B (n x q)", _build_stp_reduces, 3,
-                      "m, n, q"),
+            _reduction("STP reduces to the product when n = p, every size",
+                       "t = lcm(n, n) = n and A (x) I_1 = A: both STPs have the words A_c B_d of the product.",
+                       reductions.definition_24),
+            _symbolic("STP equals the printed Kronecker formula", "q = 2, generic A, B", _build_stp_kron, 3, "m, n, p",
+                      no_reduction="it compares the code's STP with sympy.kronecker_product at each size, an "
+                                   "implementation check rather than an identity"),
+            _symbolic("STP reduces to the product when n = p", "generic A (m x n), B (n x q); " + _GRID,
+                      _build_stp_reduces, 3, "m, n, q", role="corroborate"),
         ),
     )
 
@@ -289,15 +326,28 @@ def _lem25_parts() -> list[Claim]:
     return [
         Claim(id="axyb:lem2.5/(a)", title="Lemma 2.5 (a): the STP is bilinear over dual numbers",
               statement=r"$A\bowtie(aB+bC)=aA\bowtie B+bA\bowtie C$, $(aA+bB)\bowtie C=aA\bowtie C+bB\bowtie C$",
-              checks=(_symbolic("bilinearity, left and right STP", "generic A, B, C and dual numbers a0+a1 eps, b0+b1 eps",
-                                _build_lem25a, 2, "m, n"),), **common),
+              checks=(_reduction("bilinearity for every size, from the real STP's",
+                                 "(A |x B)_e = sum T_cde A_c |x B_d; dual numbers are central: the coefficients of "
+                                 "a_s (A_c |x B_d) agree on both sides.", lambda S: reductions.lemma_25(S, "a")),
+                      _symbolic("bilinearity, left and right STP", "generic A, B, C and dual numbers a0+a1 eps, b0+b1 eps",
+                                _build_lem25a, 2, "m, n", role="corroborate"),), **common),
         Claim(id="axyb:lem2.5/(b)", title="Lemma 2.5 (b): the STP is associative",
               statement=r"$A\bowtie(B\bowtie C)=(A\bowtie B)\bowtie C$",
-              checks=(_symbolic("associativity, left and right STP", "generic A, B, C", _build_lem25b, 2, "m, n"),),
+              checks=(_reduction("associativity for every size, from the real STP's",
+                                 "u_a (u_b u_c) = (u_a u_b) u_c for all 512 unit triples, each STP.",
+                                 lambda S: reductions.lemma_25(S, "b")),
+                      _symbolic("associativity, left and right STP", "generic A, B, C; (3, 2) is left out of the "
+                                "grid (over 100 s, the same lcm case as (2, 3)) now that the reduction decides",
+                                _build_lem25b, 2, "m, n", role="corroborate",
+                                full=[s for s in size_grid(FULL, 2) if s != (3, 2)]),),
               **common),
         Claim(id="axyb:lem2.5/(c)", title="Lemma 2.5 (c): conjugate transpose reverses the STP",
               statement=r"$(A\bowtie B)^H=B^H\bowtie A^H$",
-              checks=(_symbolic("reversal, left and right STP", "generic A, B", _build_lem25c, 2, "m, n"),), **common),
+              checks=(_reduction("reversal for every size, from the real STP's",
+                                 "conj(u_a u_b) = conj(u_b) conj(u_a) for all 64 unit pairs, each STP.",
+                                 lambda S: reductions.lemma_25(S, "c")),
+                      _symbolic("reversal, left and right STP", "generic A, B", _build_lem25c, 2, "m, n",
+                                role="corroborate"),), **common),
     ]
 
 
@@ -341,7 +391,9 @@ def _def26() -> Claim:
         expected=Verdict.PROVED,
         reading="^T is the plain transpose (no conjugation), so V_r(A) is the mn x 1 column of the rows.",
         checks=(
-            _symbolic("V_c and V_r against sympy's vec", "generic A", _build_vec, 2, "m, n"),
+            _symbolic("V_c and V_r against sympy's vec", "generic A", _build_vec, 2, "m, n",
+                      no_reduction="V_c and V_r are definitions; the check compares the code with sympy's vec at "
+                                   "each size"),
             Check("numeric engine agrees with the symbolic layer", "exact",
                   sampled_check(_numeric_vec_sample, 20, 5, "exact", "axyb:def2.6/exact",
                                 "integer entries, m, n in 1..4"), role="corroborate"),
@@ -391,7 +443,10 @@ def _lem27() -> Claim:
                   r"$V_r(AX)=A\ltimes V_r(X)$, $V_c(AX)=A\rtimes V_c(X)$.",
         expected=Verdict.PROVED, uses=("axyb:def2.4", "axyb:def2.6"),
         checks=(
-            _symbolic("both identities", "generic A, X", _build_lem27, 3, "m, n, p"),
+            _reduction("both identities for every size, by the vec of a product",
+                       "V_r(A_c X_d) = (A_c (x) I_p) V_r(X_d) and A |x V_r(X) = (A (x) I_p) V_r(X) (lcm(n, np) = np): "
+                       "the same words with the same unit products on both sides.", reductions.lemma_27),
+            _symbolic("both identities", "generic A, X; " + _GRID, _build_lem27, 3, "m, n, p", role="corroborate"),
             Check("numeric engine, exact random instances", "exact",
                   sampled_check(_numeric_vec_identities, 30, 6, "exact", "axyb:lem2.7/exact",
                                 "integer entries, sizes 1..4; Lemmas 2.7 and 2.8 together"), role="corroborate"),
@@ -408,7 +463,10 @@ def _lem28() -> Claim:
         expected=Verdict.PROVED, uses=("axyb:def2.4", "axyb:def2.6"),
         reading="The overline covers the whole product YB (conj(YB), not conj(Y) B).",
         checks=(
-            _symbolic("both identities", "generic B, Y", _build_lem28, 3, "m, n, q"),
+            _reduction("both identities for every size, by the vec of a product",
+                       "V_c(Y_c B_d) = (B_d^T (x) I_q) V_c(Y_c): the identities reduce to conj(u_c u_d) = "
+                       "conj(u_d) conj(u_c) (64 unit pairs, each vector operator).", reductions.lemma_28),
+            _symbolic("both identities", "generic B, Y; " + _GRID, _build_lem28, 3, "m, n, q", role="corroborate"),
             Check("numeric engine, exact random instances", "exact",
                   sampled_check(_numeric_vec_identities, 30, 6, "exact", "axyb:lem2.8/exact",
                                 "integer entries, sizes 1..4; Lemmas 2.7 and 2.8 together"), role="corroborate"),

@@ -32,12 +32,14 @@ from dqverify.numeric.axyb import (
 from dqverify.proofs.bruteforce import axyb_ground_truth, hermitian_ground_truth
 from dqverify.proofs.checks import SymbolicCase, fraction_rows, sampled_check, size_grid
 from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.reduction_checks import reduction_check
 from dqverify.symbolic import (
     H1,
     H2,
     H_D,
 )
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
+from dqverify.symbolic import reduction as reductions
 from dqverify.symbolic import (
     antisymmetric_tilde,
     generic_antisymmetric,
@@ -50,14 +52,22 @@ from dqverify.symbolic import (
     vec_r,
 )
 
-from .instances import axyb_instance, from_sympy, hermitian_instance, instance_record, sym, to_symbolic
+from .instances import (
+    axyb_instance,
+    axyb_instance_of_kind,
+    from_sympy,
+    hermitian_instance,
+    instance_record,
+    sym,
+    to_symbolic,
+)
 
 __all__ = ['claims']
 
 # --- Problems 1.1 and 1.2 --------------------------------------------------------------------
 
 def _problem11_sample(rng, tally):
-    A, B, C = axyb_instance(rng, tally)
+    A, B, C = axyb_instance_of_kind(rng, tally, tally.cycle(("consistent", "inconsistent")))
     truth = axyb_ground_truth(A, B, C)
     space = truth["space"]
     if not space.consistent:
@@ -174,16 +184,23 @@ def _representations() -> list[Claim]:
               expected=Verdict.PROVED,
               reading="Checked for the two subspaces the paper uses (symmetric and antisymmetric n x n), with the "
                       "bases of Lemma 3.2: the representation holds and H has full column rank, so X~ is unique.",
-              checks=(sym("representation and uniqueness", "generic symmetric/antisymmetric matrices",
-                           _build_def31, _N_GRID, _N_QUICK, "n"),)),
+              checks=(reduction_check("representation and uniqueness for every n, by the order types of the indices",
+                                      "Each coefficient of V_r(X) - H X~ and of L H - I compares at most four indices; "
+                                      "all their order types are checked (L selects the rows of the pairs u <= v).",
+                                      lambda S: reductions.h_representation(uniqueness=True)),
+                      sym("representation and uniqueness", "generic symmetric/antisymmetric matrices; the grid proof, "
+                          "kept as independent evidence", _build_def31, _N_GRID, _N_QUICK, "n", role="corroborate"))),
         Claim(id="axyb:lem3.2", title="Lemma 3.2: H1 and H2 for symmetric and antisymmetric matrices",
               statement=r"$V_r(X_1)=H_1\widetilde{X_1}$ for $X_1\in\mathbb{R}^{n\times n}_S$ and "
                         r"$V_r(X_2)=H_2\widetilde{X_2}$ for $X_2\in\mathbb{R}^{n\times n}_A$.",
               expected=Verdict.PROVED,
               reading="The OCR prints V_r(O_12) in H2; read as V_r(Q_12), the antisymmetric basis defined next.",
               uses=("axyb:def3.1",),
-              checks=(sym("both representations", "generic symmetric X1 and antisymmetric X2", _build_lem32,
-                           _N_GRID, _N_QUICK, "n"),)),
+              checks=(reduction_check("both representations for every n, by the order types of the indices",
+                                      "Row (i, j) of H X~ against entry (i, j) of X: one constant identity per order "
+                                      "type of (i, j, u, v).", lambda S: reductions.h_representation()),
+                      sym("both representations", "generic symmetric X1 and antisymmetric X2; the grid proof, kept as "
+                          "independent evidence", _build_lem32, _N_GRID, _N_QUICK, "n", role="corroborate"))),
         Claim(id="axyb:def3.3", title="Definition 3.3: the GH-representation",
               statement=r"$V_r\big([(X_1)_{st};\dots;(X_4)_I]\big)=H_D\widehat X$ with "
                         r"$H_D=\mathrm{diag}(H_{(X_1)_{st}},\dots,H_{(X_4)_I})$.",
@@ -191,8 +208,11 @@ def _representations() -> list[Claim]:
               reading="The definition is consistent with its use in Theorem 3.4 because V_r of the 8n x n stack "
                       "of components equals psi^c(V_r(X)); that identity is what is checked (generic X).",
               uses=("axyb:def2.1", "axyb:def2.6"),
-              checks=(sym("V_r of the stack is psi^c of V_r", "generic X", _build_def33, _N_QUICK, [(1,), (2,)],
-                           "n"),)),
+              checks=(reduction_check("V_r of the stack is psi^c of V_r, every size",
+                                      "psi^c(X) = sum_c e_c (x) X_c and V_r(e_c (x) X_c) = e_c (x) V_r(X_c).",
+                                      reductions.definition_33),
+                      sym("V_r of the stack is psi^c of V_r", "generic X; the grid proof, kept as independent evidence",
+                          _build_def33, _N_QUICK, [(1,), (2,)], "n", role="corroborate"))),
         Claim(id="axyb:thm3.4", title="Theorem 3.4: GH-representation of a dual quaternion Hermitian matrix",
               statement=r"For $X\in\mathbb{DQ}^{n\times n}_H$: $\psi^c(V_r(X))=\mathcal H_D\widehat X$, "
                         r"$\mathcal H_D=\mathrm{diag}(H_1,H_2,H_2,H_2,H_1,H_2,H_2,H_2)$.",
@@ -201,8 +221,11 @@ def _representations() -> list[Claim]:
                       "H_D (it shows H1, H2, H2, H2, H2, H3, H4, H2, ...). Read as: real parts symmetric (H1), "
                       "i, j, k parts antisymmetric (H2), for the standard and the dual part alike.",
               uses=("axyb:lem3.2", "axyb:def3.3"),
-              checks=(sym("representation of generic Hermitian X", "generic Hermitian X", _build_thm34,
-                           _N_QUICK, [(1,), (2,)], "n"),
+              checks=(reduction_check("representation for every n, by the conjugation signs and the order types",
+                                      "X^H = X gives X_c^T = s_c X_c with conj(u_c) = s_c u_c; block c of H_D must be H1 "
+                                      "exactly when s_c = +1, and Lemma 3.2 holds for every n.", reductions.theorem_34),
+                      sym("representation of generic Hermitian X", "generic Hermitian X; the grid proof, kept as "
+                          "independent evidence", _build_thm34, _N_QUICK, [(1,), (2,)], "n", role="corroborate"),
                       Check("symbolic H_D equals the numeric H_D built from the map", "exact",
                             sampled_check(_hd_cross_sample, 8, 3, "exact", "axyb:thm3.4/cross", "n in 1..4"),
                             role="corroborate"))),
@@ -245,7 +268,7 @@ def _matrix_vs_map_sample(rng, tally):
 
 
 def _thm35_corrected_sample(rng, tally):
-    A, B, C = axyb_instance(rng, tally)
+    A, B, C = axyb_instance_of_kind(rng, tally, tally.cycle(("consistent", "inconsistent")))
     truth = axyb_ground_truth(A, B, C)
     M = coefficient_matrix(A, B, "corrected")
     c = rhs_vector(C)
@@ -283,6 +306,10 @@ def _thm35() -> list[Claim]:
               uses=("axyb:thm2.2", "axyb:lem2.7", "axyb:lem2.8", "axyb:lem2.9"),
               checks=(sym("the printed [U V] represents the equation", "generic A, B, X, Y", _build_thm35("printed"),
                            full, quick, "m, n, p"),
+                      reduction_check("the printed [U V] represents the equation, every size",
+                                      "U psi^c(V_r X) and V psi^c(V_r Y) against psi^c(V_r(AX - YB)), word by word: "
+                                      "128 identities among 8x1 columns; the printed N1 breaks some of them.",
+                                      lambda S: reductions.theorem_35(S, "printed")),
                       Check("printed (7) solves consistent equations", "exact",
                             sampled_check(printed_formula_7_sample, 20, 5, "exact", "axyb:thm3.5/printed-7",
                                           "m, n, p in 1..3, C = AX0 - Y0B"), role="decide"))),
@@ -292,8 +319,12 @@ def _thm35() -> list[Claim]:
                         r"$\psi^c(\overline Z)=N\psi^c(Z)$): (5), (6) and (7) hold.",
               form="corrected", expected=Verdict.CONFIRMED, uses=("axyb:thm2.2", "axyb:lem2.7", "axyb:lem2.8",
                                                                   "axyb:lem2.9"),
-              checks=(sym("the corrected [U V] represents the equation", "generic A, B, X, Y",
-                           _build_thm35("corrected"), full, quick, "m, n, p"),
+              checks=(reduction_check("the corrected [U V] represents the equation, every size",
+                                      "U psi^c(V_r X) and V psi^c(V_r Y) against psi^c(V_r(AX - YB)), word by word: "
+                                      "E_c e_d = T_cd and N E_c N e_d s_c = T_dc (128 identities among 8x1 columns).",
+                                      lambda S: reductions.theorem_35(S, "corrected")),
+                      sym("the corrected [U V] represents the equation", "generic A, B, X, Y; the grid proof, kept as "
+                          "independent evidence", _build_thm35("corrected"), full, quick, "m, n, p", role="corroborate"),
                       Check("corrected [U V] equals the matrix of the map (X, Y) -> psi^c(V_r(AX - YB))", "exact",
                             sampled_check(_matrix_vs_map_sample, 20, 5, "exact", "axyb:thm3.5/map",
                                           "m, n, p in 1..3, numeric engine"), role="corroborate"),
@@ -338,6 +369,39 @@ def _thm36_10_shapes(context):
             return CheckResult("refuted", "n = 1, 2, 3 (shapes of the printed matrices)", "symbolic", {}, counter, n,
                                f"(10) is not conformable: I_{16 * n * n} minus a {columns} x {columns} matrix")
     return CheckResult("proved", "n = 1, 2, 3", "symbolic", {}, None, 3)
+
+
+def thm36_11_witness(context):
+    """A constructed instance on which (11) is not F^R-minimal, whatever the seed.
+
+    A = [[1, 1], [0, 0]], B = 0, C = [[1, 0], [0, 0]] (real): AX = C fixes the first row sums of the
+    real part, x11 + x21 = 1 and x12 + x22 = 0, and X Hermitian makes x21 = x12 = t.  The F^R-norm
+    of X is (1 - t)^2 + 2 t^2 + t^2 (the off-diagonal coordinate counts twice), least at t = 1/4;
+    the Euclidean norm of the coordinates (1 - t, t, -t) that (11) minimizes is least at t = 1/3.
+    """
+    from dqverify.proofs.model import CheckResult
+
+    def real(rows):
+        return DQMatrix.from_rows([[[v, 0, 0, 0, 0, 0, 0, 0] for v in row] for row in rows])
+    A, B, C = real([[1, 1], [0, 0]]), real([[0, 0], [0, 0]]), real([[1, 0], [0, 0]])
+    M = _printed_36_system(A, B)
+    coords = EXACT.pinv(M) @ rhs_vector(C)
+    k = M.shape[1] // 2
+    from dqverify.numeric.axyb import hermitian_from_coordinates
+
+    X = hermitian_from_coordinates(coords[:k], 2, EXACT)
+    Y = hermitian_from_coordinates(coords[k:], 2, EXACT)
+    truth = hermitian_ground_truth(A, B, C)
+    best = (truth["minimal"].T @ truth["minimal"])[0, 0]
+    printed = X.norm_squared() + Y.norm_squared()
+    scope = "one constructed instance (n = 2, A = [[1, 1], [0, 0]], B = 0, C = [[1, 0], [0, 0]]), exact"
+    evidence = {"||(X;Y)||_FR^2 from (11)": str(printed), "minimal ||(X;Y)||_FR^2 (brute force)": str(best)}
+    if printed > best and (A @ X - Y @ B).exactly_equals(C):
+        counter = {"part": "(11) is not the minimal F^R-norm Hermitian solution", **instance_record(A, B, C),
+                   "printed (11) X": X.to_rows(), "printed (11) Y": Y.to_rows(), **evidence}
+        return CheckResult("refuted", scope, "exact", evidence, counter, 1,
+                           "(11) solves the equation but not with the least F^R-norm (constructed instance)")
+    return CheckResult("confirmed", scope, "exact", evidence, None, 1)
 
 
 def thm36_11_sample(rng, tally):
@@ -421,7 +485,9 @@ def _thm36() -> list[Claim]:
               checks=(Check("(11) against the brute-force minimal F^R-norm Hermitian pair", "exact",
                             sampled_check(thm36_11_sample, 12, 4, "exact", "axyb:thm3.6/(11)",
                                           "n = 2, A (and sometimes B) rank-deficient, C = AX0 - Y0B with Hermitian "
-                                          "X0, Y0")),)),
+                                          "X0, Y0")),
+                      Check("(11) on a constructed instance", "exact", thm36_11_witness,
+                            "A counterexample that needs no lucky draw: the off-diagonal coordinate counts twice.")),),
         Claim(id="axyb:thm3.6", title="Theorem 3.6: Hermitian solutions of AX - YB = C",
               statement=r"(9), (10) and (11) with $U=\psi(A\otimes I_n)$, $V=-N_3\psi(I_n\otimes B^H)N_3$.",
               expected=Verdict.REFUTED, hypotheses=hyp, uses=uses, reading=reading,

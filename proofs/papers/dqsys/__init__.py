@@ -12,11 +12,13 @@ Findings:
   equivalence fails (A = diag(2, 1), B = [[0, 1], [1, 0]] is a replayable instance).
   ``cor3.5/corrected`` reads (1) as "AX = B has an eta-Hermitian solution".
 * The proof of (2) <=> (3) in Theorem 3.2 argues each condition of (3.3) against its rank
-  equality one by one.  R_A00 C00 L_B00 = 0 <=> (3.7) fails on its own (it needs R_A2 C2 = 0
-  too); the theorem's joint equivalence holds.
-* In the proof's setting ((3.1) and (3.2) hold), C2 L_B2 = 0, R_A3 C3 = 0 and C3 L_B3 = 0 never
-  failed: they follow from (3.1) and (3.2) (e.g. C2 L_B2 = R_A0 (B1 C0 - A1 D0) C0^+ C0 and
-  B1 C0 - A1 D0 = A0 D1 - B0 C1), so (3.5b), (3.6a) and (3.6b) are redundant in (3).
+  equality one by one.  R_A00 C00 L_B00 = 0 <=> (3.7) fails on its own (on instances where only
+  R_A2 C2 = 0 fails, (3.7) fails too); the theorem's joint equivalence holds.
+* Redundant conditions, found by mutation (issue #13) and claims of their own: under (3.1) and
+  (3.2), C2 L_B2 = 0 and R_A3 C3 = 0 always hold (``thm3.2/redundant-c2lb2-ra3c3``); (3.4a),
+  (3.4b), (3.5b), (3.6a) follow from the rest of (3) (``thm3.2/redundant-ranks``); likewise in
+  Theorem 2.4 and Corollaries 3.3-3.5.  C3 L_B3 = 0 is *not* redundant: a system with 1 x 2
+  matrices A and C fails it alone and is inconsistent (mutant ``thm3.2/(1)<=>(2)~drop-c3lb3``).
 """
 from __future__ import annotations
 

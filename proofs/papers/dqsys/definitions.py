@@ -1,11 +1,17 @@
 """Paper dqsys, Section 2: Remark 2.1, Definitions 2.1 and 2.2, Proposition 2.2.
+
+The identities are decided for every size by reduction to the structure constants
+(:mod:`dqverify.symbolic.reduction`); the symbolic proofs over size grids stay as
+corroborating evidence.
 """
 from __future__ import annotations
 
 from dqverify.numeric import DQMatrix
 from dqverify.proofs.checks import SymbolicCase, size_grid
 from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
+from dqverify.proofs.reduction_checks import reduction_check
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
+from dqverify.symbolic import reduction as reductions
 
 from .common import ETAS, sym
 
@@ -67,19 +73,32 @@ def _section2() -> list[Claim]:
               statement=r"$d^*=d_0^*+d_1^*\epsilon$; for matrices $A^*=A_0^*+A_1^*\epsilon$.",
               expected=Verdict.PROVED,
               reading="Checked for well-formedness: an involution, reversing products (the property the paper uses).",
-              checks=(sym("involution and product reversal", "generic DQ matrices", _build_def21,
-                           size_grid((1, 2), 3), [(1, 1, 1), (2, 1, 2)], "m, n, p"),)),
+              checks=(reduction_check("involution and product reversal for every size",
+                                      "(A^*)_c = s_c A_c^T: the rules reduce to s_c^2 = 1, conj(u_a u_b) = conj(u_b) "
+                                      "conj(u_a) and the signs of the parts (80 identities among 8x1 columns).",
+                                      reductions.conjugate_transpose_rules),
+                      sym("involution and product reversal", "generic DQ matrices; the grid proof, kept as independent "
+                          "evidence", _build_def21, size_grid((1, 2), 3), [(1, 1, 1), (2, 1, 2)], "m, n, p",
+                          role="corroborate"),)),
         Claim(id="dqsys:def2.2", title="Definition 2.2: eta-Hermitian matrices",
               statement=r"$A^{\eta*}:=-\eta A^*\eta=A_0^{\eta*}+A_1^{\eta*}\epsilon$; $A$ is $\eta$-Hermitian if "
                         r"$A=A^{\eta*}$, $\eta\in\{i,j,k\}$.", expected=Verdict.PROVED,
               reading="The printed equality -eta A* eta = A0^eta* + A1^eta* eps is what is checked.",
-              checks=(sym("the eta-conjugate splits over the parts", "generic A, each eta", _build_def22,
-                           [(1,), (2,), (3,)], [(1,), (2,)], "n"),)),
+              checks=(reduction_check("the eta-conjugate splits over the parts, every size",
+                                      "-eta conj(u_c) eta against the quaternion eta-conjugates of the standard and "
+                                      "the dual part, for each eta and unit.", reductions.eta_split),
+                      sym("the eta-conjugate splits over the parts", "generic A, each eta; the grid proof, kept as "
+                          "independent evidence", _build_def22, [(1,), (2,), (3,)], [(1,), (2,)], "n",
+                          role="corroborate"),)),
         Claim(id="dqsys:prop2.2", title="Proposition 2.2: rules of the eta-conjugate",
               statement=r"(1) $(A+B)^{\eta*}=A^{\eta*}+B^{\eta*}$; (2) $(AB)^{\eta*}=B^{\eta*}A^{\eta*}$; "
                         r"(3) $(A^{\eta*})^{\eta*}=A$.", expected=Verdict.PROVED, uses=("dqsys:def2.2",),
-              checks=(sym("(1), (2), (3) for each eta", "generic A, B in DQ^{n x n}", _build_prop22,
-                           [(1,), (2,), (3,)], [(1,), (2,)], "n"),)),
+              checks=(reduction_check("(1), (2), (3) for each eta, every size",
+                                      "(AB)^{eta*} reduces to -eta conj(u_a u_b) eta = (-eta conj(u_b) eta)(-eta "
+                                      "conj(u_a) eta), using eta^2 = -1; (3) to the involution on each unit.",
+                                      reductions.eta_rules),
+                      sym("(1), (2), (3) for each eta", "generic A, B in DQ^{n x n}; the grid proof, kept as independent "
+                          "evidence", _build_prop22, [(1,), (2,), (3,)], [(1,), (2,)], "n", role="corroborate"),)),
     ]
 
 

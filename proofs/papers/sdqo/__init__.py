@@ -3,8 +3,9 @@ calibration" (2022) (``../shared/papers/002_b9cadaf629cca398.txt``).
 
 The claims live in topic modules: :mod:`.algebra` (identities among formulas (4)-(8) and the power function),
 :mod:`.functions` (formulas (1)-(11), Theorems 2.1-3.6 in the mp tier),
-:mod:`.optimization` (Proposition 3.1, Theorem 4.1 on finite models) and
-:mod:`.handeye` (Section 5).  The paper cites a
+:mod:`.optimization` (Proposition 3.1, Theorem 4.1 on finite models),
+:mod:`.handeye` (Section 5), :mod:`.families` (random standard functions for the universal
+statements) and :mod:`.mutants` (the mutants of every statement, attached to the claims here).  The paper cites a
 "Theorem 2.3" that it does not contain; :func:`_xref` records that as a finding.
 """
 from __future__ import annotations
@@ -13,7 +14,7 @@ import re
 
 from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
 
-from . import algebra, functions, handeye, optimization
+from . import algebra, functions, handeye, mutants, optimization
 
 NUMBERED_STATEMENTS = (
     "thm2.1", "thm2.2", "prop3.1", "thm3.2", "cor3.3", "cor3.4", "thm3.5", "thm3.6", "thm4.1",
@@ -62,5 +63,5 @@ def claims() -> list[Claim]:
                  reading="The paper has Theorems 2.1 and 2.2 only; the mathematical claim itself (the k-th eigenvalue "
                          "is standard) follows from Theorem 2.1 and is checked on its own.",
                  checks=(Check("citations resolve", "exact", _xref),))
-    return [*algebra.claims(), *functions.claims(), *algebra.power_claims(),
-            *optimization.claims(), xref, *handeye.claims()]
+    return mutants.attach([*algebra.claims(), *functions.claims(), *algebra.power_claims(),
+                           *optimization.claims(), xref, *handeye.claims()])

@@ -1,7 +1,9 @@
 """Paper sdqo, Section 2: the identities among formulas (4), (6), (7), (8), decided with SymPy.
 
 Each holds for generic real symbols (single quaternions and dual quaternions), so the verdict
-is PROVED with no size parameter.
+is PROVED with no size parameter: the generic symbols already cover every value, and there is
+no size left to reduce.  The power claims of Section 3 range over the exponent m; no finite
+reduction covers every m (that needs an induction), so they keep their grid and say so.
 """
 from __future__ import annotations
 
@@ -9,6 +11,7 @@ import sympy
 
 from dqverify.proofs.checks import SymbolicCase, symbolic_identity_check
 from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.reduction_checks import grid_only
 from dqverify.symbolic import hamilton_product
 
 __all__ = ["claims"]
@@ -160,6 +163,9 @@ class _MatrixLike:
                                  for p in (c[0, 0] for c in self.components)))
 
 
+_EXPONENT = "m is an exponent, not a block size: every m needs an induction, not finitely many constant identities"
+
+
 def power_claims() -> list[Claim]:
     grid, quick = [(1,), (2,), (3,), (4,)], [(1,), (2,), (3,)]
     return [
@@ -167,7 +173,8 @@ def power_claims() -> list[Claim]:
               statement=r"$\hat f(\hat x)=\hat x^m$: its standard part is $x^m$, independent of $x_d$.",
               expected=Verdict.PROVED,
               checks=(Check("standard part of x^^m", "symbolic",
-                            symbolic_identity_check(_build_power_standard, grid, quick, "m", "sdqo:sec3/power")),)),
+                            grid_only(symbolic_identity_check(_build_power_standard, grid, quick, "m", "sdqo:sec3/power"),
+                                      _EXPONENT)),)),
         Claim(id="sdqo:sec3/power-formula", title="Section 3: the printed expansion (x^)^m = x^m + m eps x^(m-1) x_d",
               statement=r"$(\hat x)^m=x^m+m\epsilon x^{m-1}x_d$ for $\hat x=x+\epsilon x_d$.",
               expected=Verdict.REFUTED,
@@ -181,6 +188,6 @@ def power_claims() -> list[Claim]:
               statement=r"$(\hat x)^m=x^m+\epsilon\sum_{j=0}^{m-1}x^jx_dx^{m-1-j}$; for dual numbers this is "
                         r"$x^m+m\epsilon x^{m-1}x_d$.", form="corrected", expected=Verdict.PROVED,
               checks=(Check("corrected dual part", "symbolic",
-                            symbolic_identity_check(_build_power_corrected, grid, quick, "m",
-                                                    "sdqo:sec3/power-formula/corrected")),)),
+                            grid_only(symbolic_identity_check(_build_power_corrected, grid, quick, "m",
+                                                              "sdqo:sec3/power-formula/corrected"), _EXPONENT)),)),
     ]

@@ -32,6 +32,8 @@ from dqverify.numeric.dual import DualNumber
 from dqverify.proofs.checks import sampled_check
 from dqverify.proofs.model import Check, Claim, Verdict
 
+from . import families
+
 __all__ = ["claims"]
 
 DPS = 40
@@ -93,7 +95,7 @@ def _eq12_sample(rng, tally):
 
 def _eq5_sample(rng, tally):
     ctx = _ctx()
-    appreciable = bool(rng.integers(0, 4))
+    appreciable = tally.cycle((True, True, True, False))          # both kinds, whatever the seed
     q = _random_dq(rng, ctx, appreciable)
     tally.add("appreciable" if appreciable else "infinitesimal")
     mag = q.magnitude(ctx)
@@ -115,7 +117,7 @@ def _eq9_sample(parallel: bool | None):
         ctx = _ctx()
         theta = ctx.mpf(int(rng.integers(1, 300))) / 100
         x = _unit_axis(rng, ctx)
-        kind = parallel if parallel is not None else bool(rng.integers(0, 2))
+        kind = parallel if parallel is not None else tally.cycle((True, False))
         if kind:
             scale = ctx.mpf(int(rng.integers(-5, 6))) / 3
             p = tuple(scale * c for c in x)
@@ -147,7 +149,7 @@ def _eq9_sample(parallel: bool | None):
 
 def _norm_sample(rng, tally):
     ctx = _ctx()
-    infinitesimal = not bool(rng.integers(0, 3))
+    infinitesimal = tally.cycle((False, False, True))
     x = _vector(rng, ctx, 3, all_infinitesimal=infinitesimal)
     tally.add("all infinitesimal (11)" if infinitesimal else "appreciable (10)")
     norm = two_norm(x, ctx)
@@ -205,70 +207,132 @@ _FUNCTIONS = {
 }
 
 
-def _standard_sample(kind: str):
+def _standard_sample(kind: str, part: str = "standard"):
+    """The fixed function ``kind`` of :data:`_FUNCTIONS` is standard (``part="dual"``: a mutant, its dual
+    part too depends on x only)."""
     def sample(rng, tally):
         ctx = _ctx()
         x = _vector(rng, ctx, 2)
         y = [_redraw_dual(rng, ctx, v) for v in x]
-        f, g = _FUNCTIONS["magnitude |x_1|"], _FUNCTIONS["2-norm ||x||_2"]
-        if kind in _FUNCTIONS:
-            values = (_FUNCTIONS[kind](x, ctx), _FUNCTIONS[kind](y, ctx))
-        elif kind == "sum":
-            values = tuple(f(v, ctx) + g(v, ctx) for v in (x, y))
-        elif kind == "product":
-            values = tuple(f(v, ctx) * g(v, ctx) for v in (x, y))
-        elif kind == "minimum":
-            values = tuple(_dual_min(f(v, ctx), g(v, ctx) - DualNumber(ctx.mpf(1), ctx.mpf(0))) for v in (x, y))
-        elif kind == "maximum":
-            values = tuple(_dual_max(f(v, ctx), g(v, ctx) - DualNumber(ctx.mpf(1), ctx.mpf(0))) for v in (x, y))
-        elif kind == "sum, product, min, max of three":
-            fs = [f, g, lambda v, c: v[1].magnitude(c)]
-            values = []
-            for v in (x, y):
-                parts = [h(v, ctx) for h in fs]
-                total, prod = parts[0] + parts[1] + parts[2], parts[0] * parts[1] * parts[2]
-                low = _dual_min(_dual_min(parts[0], parts[1]), parts[2])
-                high = _dual_max(_dual_max(parts[0], parts[1]), parts[2])
-                values.append((total, prod, low, high))
-            if not all(_same_standard(a, b) for a, b in zip(*values)):
-                return {"part": kind, "x": [str(c) for c in x[0].to_vector8()]}
-            tally.add("checked")
-            return None
-        elif kind == "power m of a standard function":
-            m = int(rng.integers(1, 6))
-            values = (f(x, ctx) ** m, f(y, ctx) ** m)
-        elif kind in ("log of a unit-valued standard function", "exp of a unit-valued standard function"):
-            def unit(v):
-                mag = v[0].magnitude(ctx)
-                inverse = DualNumber(1 / mag.std, -mag.dual / (mag.std * mag.std))
-                return v[0].dual_scale(inverse)                 # x^ / |x^|: unit, standard
-            ux, uy = unit(x), unit(y)
-            if not (ux.is_unit(tol=1e-30) and uy.is_unit(tol=1e-30)):
-                return {"part": "x^ / |x^| is a unit dual quaternion", "x": [str(c) for c in x[0].to_vector8()]}
-            if kind.startswith("log"):
-                try:
-                    values = (ux.log(ctx), uy.log(ctx))
-                except ValueError:
-                    tally.add("log undefined (negative real standard part)")
-                    return None
-            else:
-                values = (ux.exp(ctx), uy.exp(ctx))
-        elif kind == "composition":
-            def composite(v):
-                inner = g(v, ctx)                                     # R^-valued standard function of x^
-                return DualQuaternion.from_dual_number(inner).magnitude(ctx)   # |.| applied to it
-            values = (composite(x), composite(y))
-        else:
-            raise ValueError(kind)
+        values = (_FUNCTIONS[kind](x, ctx), _FUNCTIONS[kind](y, ctx))
         tally.add("checked")
-        if not _same_standard(*values):
-            return {"part": f"{kind} is standard", "x": [str(c) for c in x[0].to_vector8()],
-                    "values": [str(values[0]), str(values[1])]}
+        same = _same_standard(*values) if part == "standard" else _close(values[0].dual, values[1].dual)
+        if not same:
+            return {"part": f"{kind} is standard" if part == "standard" else f"the dual part of {kind} depends on x only",
+                    "x": [str(c) for c in x[0].to_vector8()], "values": [str(values[0]), str(values[1])]}
         return None
     return sample
 
 
-def _eigenvalue_standard_sample(rng, tally):
+# --- universal statements: random families of standard functions ----------------------------------
+
+_OPERATIONS = ("sum", "product", "minimum", "maximum")
+
+
+def _combine(kind: str, values):
+    if kind == "sum":
+        total = values[0]
+        for v in values[1:]:
+            total = total + v
+        return total
+    if kind == "product":
+        total = values[0]
+        for v in values[1:]:
+            total = total * v
+        return total
+    pick = _dual_min if kind == "minimum" else _dual_max
+    best = values[0]
+    for v in values[1:]:
+        best = pick(best, v)
+    return best
+
+
+def _record(x, functions, values) -> dict:
+    return {"functions": [f.text for f in functions], "x": [[str(c) for c in v.to_vector8()] for v in x],
+            "standard parts of the two values": [str(families._standard_part(v)[0]) for v in values]}
+
+
+def family_sample(statement: str, drop: str = ""):
+    """One instance of a universal statement over standard functions, the functions drawn from the
+    instance's seeded generator (:mod:`.families`).  ``drop`` names the hypothesis a mutant drops
+    ("f": the first function is not standard; "inner"/"outer" for the composition; "unit")."""
+    def sample(rng, tally):
+        ctx = _ctx()
+        x = families.random_vector(rng, ctx)
+        y = families.redraw_dual(rng, ctx, x)
+        if statement in _OPERATIONS or statement == "m functions":
+            count = int(rng.integers(2, 6)) if statement == "m functions" else 2
+            functions = [families.non_standard(rng, ctx) if drop == "f" and k == 0 else families.random_standard(rng, ctx)
+                         for k in range(count)]
+            if statement in ("minimum", "maximum") and not drop:
+                # both branches, whatever the seed: on every other instance the pair is swapped so that
+                # the second function is the one the operation picks
+                a, b = functions[0](x), functions[1](x)
+                picks_first = _combine(statement, [a, b]) is a
+                if picks_first == (tally.cycle(("first", "second")) == "second"):
+                    functions.reverse()
+            for f in functions:
+                for tag in f.tags:
+                    tally.add(tag)
+            kinds = _OPERATIONS if statement == "m functions" else (statement,)
+            for kind in kinds:
+                if kind in ("minimum", "maximum") and count == 2:
+                    a, b = functions[0](x), functions[1](x)
+                    chosen = _combine(kind, [a, b])
+                    tally.add(f"{kind}: first" if chosen is a else f"{kind}: second")
+                values = [_combine(kind, [f(v) for f in functions]) for v in (x, y)]
+                if not families.same_standard(*values):
+                    return {"part": f"the {kind} of {count} standard functions is standard", **_record(x, functions, values)}
+            return None
+        if statement == "power":
+            f = families.non_standard(rng, ctx) if drop == "f" else families.random_standard(rng, ctx)
+            m = int(rng.integers(1, 6))
+            for tag in f.tags:
+                tally.add(tag)
+            tally.add(f"m = {m}")
+            values = [f(v) ** m for v in (x, y)]
+            if not families.same_standard(*values):
+                return {"part": f"(f^)^{m} is standard", **_record(x, [f], values), "m": m}
+            return None
+        if statement in ("log", "exp"):
+            unit, standard = "unit" not in drop.split("-"), "f" not in drop.split("-")
+            h = families.random_unit_valued(rng, ctx, standard=standard) if unit else \
+                families.random_dq_valued(rng, ctx, standard=standard)
+            for tag in h.tags:
+                tally.add(tag)
+            arguments = [h(v) for v in (x, y)]
+            if not arguments[0].is_appreciable():
+                tally.add("infinitesimal value")
+                return None
+            if unit and not all(a.is_unit(tol=1e-30) for a in arguments):
+                return {"part": "h / |h| is a unit dual quaternion", "function": h.text}
+            try:
+                values = [a.log(ctx) if statement == "log" else a.exp(ctx) for a in arguments]
+            except ValueError:
+                tally.add("log undefined (negative real standard part)")
+                return None
+            tally.add("unit values" if unit else "values not unit")
+            if not families.same_standard(*values):
+                return {"part": f"{statement} of a standard {'unit ' if unit else ''}dual quaternion function is standard",
+                        **_record(x, [h], values)}
+            return None
+        if statement == "composition":
+            g = families.non_standard(rng, ctx) if drop == "inner" else families.random_standard(rng, ctx)
+            f = families.non_standard(rng, ctx, n=1) if drop == "outer" else families.random_standard(rng, ctx, n=1)
+            for tag in g.tags:
+                tally.add("inner " + tag)
+            for tag in f.tags:
+                tally.add("outer " + tag)
+            values = [f([DualQuaternion.from_dual_number(g(v))]) for v in (x, y)]
+            if not families.same_standard(*values):
+                return {"part": "f^ o g^ is standard", **_record(x, [f, g], values)}
+            return None
+        raise ValueError(statement)
+    return sample
+
+
+def _eigenvalue_standard_sample(rng, tally, part: str = "standard"):
+    """The k-th eigenvalue is standard (``part="dual"``: a mutant, its dual part too depends on A only)."""
     tier = mp_tier(DPS)
     std = rng.integers(-3, 4, size=(4, 2, 2)).astype(object)
     A1 = _hermitian_from(rng, std, rng.integers(-3, 4, size=(4, 2, 2)).astype(object))
@@ -276,8 +340,10 @@ def _eigenvalue_standard_sample(rng, tally):
     e1, e2 = hermitian_eig(A1, tier), hermitian_eig(A2, tier)
     tally.add("2 x 2 Hermitian, dual part redrawn")
     for k, (a, b) in enumerate(zip(e1.values, e2.values)):
-        if abs(float(a.std - b.std)) > 1e-25:
-            return {"part": f"lambda_{k + 1} is standard", "values": [str(a), str(b)]}
+        differ = abs(float(a.std - b.std)) > 1e-25 if part == "standard" else abs(float(a.dual - b.dual)) > 1e-20
+        if differ:
+            what = "is standard" if part == "standard" else "has a dual part that depends on A only"
+            return {"part": f"lambda_{k + 1} {what}", "values": [str(a), str(b)]}
     return None
 
 
@@ -287,8 +353,7 @@ _MULTIPLICITIES = [(1, 1), (2,), (2, 1), (1, 2), (3,), (1, 1, 1)]
 
 
 def _thm21_sample(rng, tally):
-    count = sum(v for k, v in tally.counts.items() if k.startswith("multiplicities"))
-    multiplicities = _MULTIPLICITIES[count % len(_MULTIPLICITIES)]          # every pattern in turn
+    multiplicities = tally.cycle(_MULTIPLICITIES)          # every pattern in turn (by the index: replayable)
     n = sum(multiplicities)
     A, expected = exact_hermitian_instance(rng, n, multiplicities)
     tier = mp_tier(DPS)
@@ -318,25 +383,22 @@ def _quadratic_form(A: DQMatrix, x: DQMatrix) -> DualNumber:
     return DualNumber(value.data[0, 0, 0], value.data[4, 0, 0])
 
 
-def _thm22_sample(rng, tally):
-    """PSD / PD against the definition: exact quadratic forms on exact instances with chosen eigenvalues."""
+_THM22_PATTERNS = ("positive, appreciable", "nonnegative, 0 + eps", "0 - eps: negative", "negative standard part")
+
+
+def thm22_search(rng, label: str) -> dict:
+    """An exact 2 x 2 instance with the eigenvalue pattern ``label`` (one of :data:`_THM22_PATTERNS`) and
+    a search for vectors violating semidefiniteness / definiteness (random exact vectors, and the
+    exact null vectors of the standard part, where the form is eps x^* A_d x)."""
     from flint import fmpq as Fraction  # the exact tier's rationals, comparable with its entries
 
-    pattern = sum(tally.counts.values()) % 4
-    if pattern == 0:
-        std, dual, label = [Fraction(2), Fraction(1)], [Fraction(1), Fraction(-3)], "positive, appreciable"
-    elif pattern == 1:
-        std, dual, label = [Fraction(2), Fraction(0)], [Fraction(1), Fraction(1)], "nonnegative, 0 + eps"
-    elif pattern == 2:
-        std, dual, label = [Fraction(2), Fraction(0)], [Fraction(1), Fraction(-1)], "0 - eps: negative"
-    else:
-        std, dual, label = [Fraction(1), Fraction(-1)], [Fraction(0), Fraction(0)], "negative standard part"
+    std, dual = {
+        "positive, appreciable": ([Fraction(2), Fraction(1)], [Fraction(1), Fraction(-3)]),
+        "nonnegative, 0 + eps": ([Fraction(2), Fraction(0)], [Fraction(1), Fraction(1)]),
+        "0 - eps: negative": ([Fraction(2), Fraction(0)], [Fraction(1), Fraction(-1)]),
+        "negative standard part": ([Fraction(1), Fraction(-1)], [Fraction(0), Fraction(0)]),
+    }[label]
     A, values = exact_hermitian_instance(rng, 2, (1, 1), dual, standard_values=std)
-    eig_values = sorted(values, reverse=True)
-    nonnegative = all(v >= 0 for v in eig_values)
-    positive_appreciable = all(v > 0 and v.is_appreciable() for v in eig_values)
-    tally.add(label)
-    # search for a violating vector: random exact vectors and the eigenvector directions
     worst_psd, worst_pd = None, None
     for trial in range(40):
         x = DQMatrix.random_integer(2, 1, rng, bound=2)
@@ -347,7 +409,6 @@ def _thm22_sample(rng, tally):
             worst_psd = (x, form)
         if x.standard.data.any() and not (form > 0 and form.is_appreciable()):
             worst_pd = (x, form)
-    # exact null vectors of the standard part: there the form is eps x^* A_d x
     from dqverify.proofs.bruteforce import solution_set
 
     real = A.standard.real_representation()
@@ -360,6 +421,17 @@ def _thm22_sample(rng, tally):
             worst_psd = (column, form)
         if not (form > 0 and form.is_appreciable()):
             worst_pd = worst_pd or (column, form)
+    return {"label": label, "eigenvalues": sorted(values, reverse=True), "worst_psd": worst_psd, "worst_pd": worst_pd}
+
+
+def _thm22_sample(rng, tally):
+    """PSD / PD against the definition: exact quadratic forms on exact instances with chosen eigenvalues."""
+    label = tally.cycle(_THM22_PATTERNS)
+    found = thm22_search(rng, label)
+    eig_values, worst_psd, worst_pd = found["eigenvalues"], found["worst_psd"], found["worst_pd"]
+    nonnegative = all(v >= 0 for v in eig_values)
+    positive_appreciable = all(v > 0 and v.is_appreciable() for v in eig_values)
+    tally.add(label)
     if nonnegative and worst_psd is not None:
         return {"part": "nonnegative eigenvalues => x^* A x >= 0", "case": label, "form": str(worst_psd[1])}
     if not nonnegative and worst_psd is None:
@@ -367,6 +439,11 @@ def _thm22_sample(rng, tally):
     if positive_appreciable and worst_pd is not None:
         return {"part": "positive appreciable eigenvalues => positive definite", "case": label, "form": str(worst_pd[1])}
     return None
+
+
+_FAMILY = ("phi^ o b^: phi a random expression tree of polynomials, exp, sin, sqrt(1 + t^2), scalings, powers and "
+           "compositions with random rational coefficients, lifted by dual arithmetic to phi(t) + phi'(t) t_d eps; b^ a "
+           "random standard base map: |x_i|, ||x||_2, Re x_i, Re(c^ x_i), |x_i|^2; sometimes a sum of two")
 
 
 def claims() -> list[Claim]:
@@ -442,34 +519,60 @@ def claims() -> list[Claim]:
         Claim(id="sdqo:thm3.2", title="Theorem 3.2: sums, products, minima and maxima of standard functions",
               statement=r"If $\hat f,\hat g$ are standard, so are $\hat f+\hat g$, $\hat f\hat g$, $\min$ and $\max$.",
               expected=Verdict.CONFIRMED,
-              reading="Instantiated with f = |x_1| and g = ||x||_2 (and g - 1 for min/max so that both branches occur); "
-                      "min and max in the paper's total order.",
-              checks=tuple(Check(kind, "mp", sampled_check(_standard_sample(kind), 30, 8, "mp", f"sdqo:thm3.2/{kind}", mp))
-                           for kind in ("sum", "product", "minimum", "maximum"))),
+              reading="For all standard functions: every instance draws a fresh pair f^, g^ at random (" + _FAMILY + "); "
+                      "min and max in the paper's total order, and both branches of each must occur.",
+              checks=tuple(Check(kind, "mp", sampled_check(family_sample(kind), 30, 8, "mp", f"sdqo:thm3.2/{kind}",
+                                                           mp + "; random standard f^, g^ per instance",
+                                                           required_kinds=((f"{kind}: first", f"{kind}: second")
+                                                                           if kind in ("minimum", "maximum") else ())))
+                           for kind in _OPERATIONS)),
         Claim(id="sdqo:cor3.3", title="Corollary 3.3: the same for m functions",
               statement=r"Sums, products, minima and maxima of $m$ standard functions are standard.",
               expected=Verdict.CONFIRMED, uses=("sdqo:thm3.2",),
-              checks=(Check("three functions", "mp", sampled_check(_standard_sample("sum, product, min, max of three"),
-                                                                  30, 8, "mp", "sdqo:cor3.3", mp)),)),
+              reading="m in 2..5 random standard functions per instance (" + _FAMILY + ").",
+              checks=(Check("m random functions", "mp", sampled_check(family_sample("m functions"), 30, 8, "mp",
+                                                                     "sdqo:cor3.3", mp + "; m in 2..5 random standard "
+                                                                     "functions per instance")),)),
         Claim(id="sdqo:cor3.4", title="Corollary 3.4: powers of a standard function",
               statement=r"$(\hat f)^m$ is standard.", expected=Verdict.CONFIRMED, uses=("sdqo:thm3.2",),
-              checks=(Check("m in 1..5", "mp", sampled_check(_standard_sample("power m of a standard function"),
-                                                            30, 8, "mp", "sdqo:cor3.4", mp)),)),
+              reading="m in 1..5 and a random standard function per instance (" + _FAMILY + ").",
+              checks=(Check("random f^, m in 1..5", "mp", sampled_check(family_sample("power"), 30, 8, "mp", "sdqo:cor3.4",
+                                                                       mp + "; random standard f^ per instance")),)),
         Claim(id="sdqo:thm3.5", title="Theorem 3.5: log and exp of a standard unit dual quaternion function",
               statement=r"If $\hat f:\hat{\mathbb Q}\to\hat{\mathbb R}$ is a standard unit dual quaternion function, then "
                         r"$\ln\hat f$ and $e^{\hat f}$ are standard.", expected=Verdict.CONFIRMED,
               uses=("sdqo:eq9",),
               reading="The codomain is printed as the dual numbers, but the proof treats values as unit dual "
-                      "quaternions; read as f^ with unit dual quaternion values (instantiated with x^/|x^|). The proof "
+                      "quaternions; read as f^ with unit dual quaternion values: h^/|h^| for a random dual quaternion "
+                      "polynomial h^ in x^_i with random dual quaternion coefficients, per instance. The proof "
                       "uses (9), which is REFUTED; the conclusion holds because the standard part of ln q^ is ln q.",
-              checks=(Check("logarithm", "mp", sampled_check(_standard_sample("log of a unit-valued standard function"),
-                                                            30, 8, "mp", "sdqo:thm3.5/log", mp)),
-                      Check("exponential", "mp", sampled_check(_standard_sample("exp of a unit-valued standard function"),
-                                                              30, 8, "mp", "sdqo:thm3.5/exp", mp)))),
+              checks=(Check("logarithm", "mp", sampled_check(family_sample("log"), 30, 8, "mp", "sdqo:thm3.5/log",
+                                                            mp + "; a random standard unit-valued f^ per instance")),
+                      Check("exponential", "mp", sampled_check(family_sample("exp"), 30, 8, "mp", "sdqo:thm3.5/exp",
+                                                              mp + "; a random standard unit-valued f^ per instance")))),
+        Claim(id="sdqo:thm3.5/unit-not-needed",
+              title="Theorem 3.5 without its unit hypothesis: log and exp of any standard dual quaternion function",
+              statement=r"If $\hat f$ is a standard dual quaternion valued function (with appreciable values whose "
+                        r"standard parts are not negative reals, for $\ln$), then $\ln\hat f$ and $e^{\hat f}$ are "
+                        r"standard.", form="corrected", expected=Verdict.CONFIRMED, uses=("sdqo:thm3.5",),
+              reading="Found as a mutant of Theorem 3.5 (the unit hypothesis dropped) that no instance refutes: the "
+                      "standard part is a ring homomorphism of the dual quaternions onto the quaternions, so the "
+                      "standard part of exp(q^) is exp(q) and that of ln(q^) is ln(q), unit or not. The unit "
+                      "hypothesis is redundant for the conclusion (it matters for (9) only).",
+              checks=(Check("logarithm", "mp", sampled_check(family_sample("log", "unit"), 30, 8, "mp",
+                                                            "sdqo:thm3.5/unit-not-needed/log",
+                                                            mp + "; a random standard dual quaternion polynomial per "
+                                                            "instance, values not unit")),
+                      Check("exponential", "mp", sampled_check(family_sample("exp", "unit"), 30, 8, "mp",
+                                                              "sdqo:thm3.5/unit-not-needed/exp",
+                                                              mp + "; a random standard dual quaternion polynomial per "
+                                                              "instance, values not unit")))),
         Claim(id="sdqo:thm3.6", title="Theorem 3.6: composition of standard functions",
               statement=r"For standard $\hat f:\hat{\mathbb Q}\to\hat{\mathbb R}$ and $\hat g:\hat{\mathbb Q}^n\to\hat{\mathbb R}$, "
                         r"$\hat f\circ\hat g$ is standard.", expected=Verdict.CONFIRMED,
-              reading="Instantiated with g = ||x||_2 and f = |.| (a dual number is a dual quaternion).",
-              checks=(Check("composition", "mp", sampled_check(_standard_sample("composition"), 30, 8, "mp",
-                                                              "sdqo:thm3.6", mp)),)),
+              reading="A random standard g^ on DQ^2 and a random standard f^ on DQ per instance (" + _FAMILY + "); a "
+                      "dual number is a dual quaternion.",
+              checks=(Check("composition", "mp", sampled_check(family_sample("composition"), 30, 8, "mp",
+                                                              "sdqo:thm3.6", mp + "; random standard f^, g^ per "
+                                                              "instance")),)),
     ]

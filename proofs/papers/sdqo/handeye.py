@@ -167,7 +167,7 @@ def _two_stage_sample(corrected: bool):
         # the printed check starts with noisy data: on noise-free data r_i = 0 makes it trivially flat
         kinds = ("generic, noise-free", "generic, noisy", "parallel axes") if corrected else \
             ("generic, noisy", "parallel axes", "generic, noise-free")
-        kind = kinds[sum(v for k, v in tally.counts.items() if k in kinds) % 3]
+        kind = tally.cycle(kinds)
         tally.add(kind)
         a_list, b_list, truth = _handeye_data(rng, ctx, parallel=(kind == "parallel axes"), noisy=(kind == "generic, noisy"))
         q, eigenvalues = _stage1(ctx, a_list, b_list)
