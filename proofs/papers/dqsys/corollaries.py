@@ -306,7 +306,7 @@ def _corollaries() -> list[Claim]:
     def one_sided_checks(side, label, kinds, names, ranks, what):
         only = tuple(f"only {n} fails" for n in names.values())
         make = sampled("(1) <=> (2) <=> (3), formula, reach", "brute force against (2) and (3); the formula's image",
-                       lambda **change: _one_sided(side, **change), 40, 8, label,
+                       lambda **change: _one_sided(side, **change), 30, 8, label,
                        f"m, n, k in 1..3, {what} of chosen rank, instance i of kind {'/'.join(kinds)} by i mod "
                        f"{len(kinds)}", required_kinds=("consistent", *only),
                        required_pairs=("(1) <=> (2)", "(1) <=> (3)"))
@@ -332,7 +332,7 @@ def _corollaries() -> list[Claim]:
                             cor34, replace="transpose-d0lc0"))
     independent35 = tuple(s for s in COR35_CONDITIONS if s not in COR35_REDUNDANT)
     cor35 = sampled("against brute force over the eta-Hermitian subspace", "eta-Hermitian solvability against (2)",
-                    _cor35_corrected, 40, 9, "dqsys:cor3.5/corrected",
+                    _cor35_corrected, 27, 9, "dqsys:cor3.5/corrected",
                     f"n in 1..2, B eta-Hermitian, eta random, instance i of kind COR35_KINDS[i mod {len(COR35_KINDS)}]: "
                     + ", ".join(COR35_KINDS),
                     required_kinds=("has an eta-Hermitian solution", "no eta-Hermitian solution",

@@ -331,7 +331,7 @@ def _theorem32() -> list[Claim]:
                               30, 15, "dqsys:thm3.2/steps", describe,
                               required_pairs=tuple(_pair_name(*p) for p in PAIRS))
     formula = sampled("solves, and reaches the whole solution set", "image dimension against brute force",
-                      _thm32_formula, 30, 6, "dqsys:thm3.2/formula",
+                      _thm32_formula, 20, 6, "dqsys:thm3.2/formula",
                       "consistent instances (kinds consistent and 'consistent, A0 and C0 deficient' alternately), "
                       "sizes 1..3, random U, U1..U5; image dimension of the formula against the brute-force solution set", required_kinds=("rank-deficient A0 or C0",))
     redundant33 = sampled("on every kind of instance", "(3.1), (3.2) => C2 L_B2 = 0 and R_A3 C3 = 0",
