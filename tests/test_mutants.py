@@ -88,3 +88,19 @@ def test_the_report_shows_the_mutation_score(tmp_path, monkeypatch):
     assert "1/2 killed" in html
     tex = render_tex(document, figs=[])
     assert "Mutation score" in tex and "50.0" in tex
+
+
+QUICK_SUBSET = ("dqsys:thm3.2/(1)<=>(2)", "dqsys:cor3.3", "axyb:thm3.5/corrected", "axyb:lem2.8", "sdqo:thm3.2",
+                "sdqo:eq8")
+
+
+def test_the_registry_mutants_of_a_quick_subset_are_all_killed():
+    """make test runs the declared mutants of a quick subset (the full set: `dqverify check --mutants`)."""
+    registry = default_registry()
+    claims = [registry.get(claim_id) for claim_id in QUICK_SUBSET]
+    assert all(claim.mutants for claim in claims), [c.id for c in claims if not c.mutants]
+    run = run_mutants(claims, CheckContext(seed=0, quick=True), timeout=300, jobs=2)
+    summary = mutation_summary(claims, run)
+    assert summary["declared"] == sum(len(c.mutants) for c in claims)
+    assert summary["survivors"] == [], summary["survivors"]
+    assert summary["score"] == 1.0
