@@ -9,12 +9,18 @@ it covers, like any candidate.  Adapters (the ``peers`` extra installs the libra
   and the real-SVD path ``real_expand`` / ``compute_real_svd_pinv`` / ``real_contract``.
 * **DQ Robotics** (``dqrobotics.DQ``, scalars with ``vec8`` in dqverify's component order): the
   ``products`` family entry by entry (``*``, ``+``, ``conj``).
+* **DQ Robotics** ``exp`` / ``log`` on the ``dq-exp-log`` family, graded in both conventions: its own
+  (decoupled) and the power series.  Where it fails a power-series vector but passes the vector with
+  the same input in the decoupled convention, the table says *convention difference*, not failure.
+* **OpenCV** ``calibrateRobotWorldHandEye`` (SHAH, LI) on the ``handeye-axyb`` vectors
+  (``A_i X = Y B_i``: ``world2cam = A_i``, ``base2gripper = B_i``, the answer
+  ``(base2world, gripper2cam) = (X, Y)``).
 * **OpenCV** ``calibrateHandEye`` (five methods) on the ``handeye-axxb`` vectors: the motions
   ``A_k X = X B_k`` are fed as absolute poses ``gripper2base = [I, A_1, ...]`` and
   ``target2cam = [I, B_1^-1, ...]`` (then ``G_k X C_k = X`` for every k, as OpenCV's model needs).
 
 A peer that is not installed is reported in one line and the others are graded.  A convention
-difference is labelled ``convention`` in the table, not counted as a failure.
+difference is labelled as such in its own column of the table, not counted as a failure.
 """
 from __future__ import annotations
 
@@ -118,6 +124,17 @@ def _dqrobotics_products(vector: dict) -> dict:
     return {"XZ": back(XZ, m, p), "XH": back(XH, k, m)}
 
 
+def _dqrobotics_explog(vector: dict) -> dict:
+    """``dqrobotics.exp`` / ``dqrobotics.log`` on the one dual quaternion ``x`` (DQ Robotics' own,
+    decoupled convention, whichever convention the vector asks for)."""
+    from dqrobotics import DQ, exp, log
+
+    x = DQ([float(v) for v in reference_array(vector["inputs"]["x"]).reshape(-1)])
+    if vector["operation"] in ("dq-exp", "dq-exp-decoupled"):
+        return {"exp": np.asarray(exp(x).vec8(), float).reshape(8, 1, 1)}
+    return {"log": np.asarray(log(x).vec8(), float).reshape(8, 1, 1)}
+
+
 # --- OpenCV -------------------------------------------------------------------------------------------
 def _opencv_handeye(method_name: str) -> Callable[[dict], dict]:
     def solve(vector: dict) -> dict:
@@ -135,6 +152,25 @@ def _opencv_handeye(method_name: str) -> Callable[[dict], dict]:
     return solve
 
 
+def _opencv_rwhe(method_name: str) -> Callable[[dict], dict]:
+    """``cv2.calibrateRobotWorldHandEye`` on ``A_i X = Y B_i``: OpenCV's model is
+    ``world2cam_i base2world = gripper2cam base2gripper_i``, so ``world2cam = A_i``,
+    ``base2gripper = B_i`` and the answer ``(base2world, gripper2cam)`` is ``(X, Y)``."""
+    def solve(vector: dict) -> dict:
+        import cv2
+
+        As, Bs = reference_array(vector["inputs"]["A"]), reference_array(vector["inputs"]["B"])
+        Rw, tw, Rg, tg = cv2.calibrateRobotWorldHandEye(
+            [A[:3, :3].copy() for A in As], [A[:3, 3:].copy() for A in As],
+            [B[:3, :3].copy() for B in Bs], [B[:3, 3:].copy() for B in Bs],
+            method=getattr(cv2, f"CALIB_ROBOT_WORLD_HAND_EYE_{method_name}"))
+        X, Y = np.eye(4), np.eye(4)
+        X[:3, :3], X[:3, 3] = Rw, np.asarray(tw).reshape(3)
+        Y[:3, :3], Y[:3, 3] = Rg, np.asarray(tg).reshape(3)
+        return {"X": X, "Y": Y}
+    return solve
+
+
 PEERS: tuple[Peer, ...] = (
     Peer("quatica-rank", "quatica", "quatica", ("qrank-pinv",), _quatica_rank, "quatica.utils.rank"),
     Peer("quatica-newton-schulz", "quatica", "quatica", ("qrank-pinv",), _quatica_ns,
@@ -147,9 +183,16 @@ PEERS: tuple[Peer, ...] = (
          "utils.compute_real_svd_pinv on real_expand (cuts singular values below an absolute 1e-12)"),
     Peer("dqrobotics-products", "dqrobotics", "dqrobotics", ("products",), _dqrobotics_products,
          "DQ *, +, conj entry by entry"),
+    Peer("dqrobotics-exp-log", "dqrobotics", "dqrobotics", ("dq-exp", "dq-log"), _dqrobotics_explog,
+         "dqrobotics.exp, dqrobotics.log (graded in the power-series convention)"),
+    Peer("dqrobotics-exp-log-decoupled", "dqrobotics", "dqrobotics", ("dq-exp-decoupled", "dq-log-decoupled"),
+         _dqrobotics_explog, "dqrobotics.exp, dqrobotics.log (graded in the decoupled convention, its own)"),
     *(Peer(f"opencv-{m.lower()}", "opencv-python-headless", "cv2", ("handeye-axxb",), _opencv_handeye(m),
            f"cv2.calibrateHandEye(method=CALIB_HAND_EYE_{m})")
       for m in ("TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS")),
+    *(Peer(f"opencv-rwhe-{m.lower()}", "opencv-python-headless", "cv2", ("handeye-axyb",), _opencv_rwhe(m),
+           f"cv2.calibrateRobotWorldHandEye(method=CALIB_ROBOT_WORLD_HAND_EYE_{m})")
+      for m in ("SHAH", "LI")),
 )
 
 
@@ -164,8 +207,52 @@ def _version(peer: Peer) -> str | None:
         return "unknown"
 
 
-def grade_peers(vectors: list[dict], names: list[str] | None = None) -> tuple[list[dict], list[str]]:
-    """Rows of the peers table, and one line per peer that is not installed."""
+def _grade(vector: dict, answers: dict) -> dict:
+    """Grade only the outputs the peer covers."""
+    return grade_vector({**vector, "outputs": {k: s for k, s in vector["outputs"].items() if k in answers}}, answers)
+
+
+def _attempt(peer: Peer, vector: dict) -> tuple[bool, float, str, dict | None]:
+    """(passed, worst error, why it failed, the answers) of one peer on one vector."""
+    try:
+        with np.errstate(all="ignore"):
+            answers = peer.solve(vector)
+        grade = _grade(vector, answers)
+    except Exception as error_:         # a peer crashing on a vector fails that vector
+        return False, math.inf, f"raised {type(error_).__name__}: {str(error_)[:80]}", None
+    error = max((r["error"] for r in grade["outputs"].values()), default=0.0)
+    why = "; ".join(f"{k} err {r['error']:.3g} > tol {r['tolerance']:.3g}"
+                    for k, r in grade["outputs"].items() if not r["passed"])
+    if any(not np.all(np.isfinite(np.asarray(a, float))) for a in answers.values()):
+        why = "NaN or inf in the answer; " + why
+    return grade["passed"], error, why, answers
+
+
+def _other_convention(vector: dict, answers: dict | None, lookup: dict[str, dict]) -> str | None:
+    """The convention whose reference the failing ``answers`` match: that of the vector with the same
+    input in another convention (``details.same_input``), graded by the same rule.  None when there is
+    no such vector or the answers fail it too (then the failure is a failure)."""
+    details = vector.get("details") or {}
+    twin = lookup.get(details.get("same_input", ""))
+    if answers is None or twin is None:
+        return None
+    convention = (twin.get("details") or {}).get("convention")
+    if not convention or convention == details.get("convention"):
+        return None
+    try:
+        return convention if _grade(twin, answers)["passed"] else None
+    except Exception:                    # an answer of the wrong shape for the twin: no match
+        return None
+
+
+def grade_peers(vectors: list[dict], names: list[str] | None = None,
+                corpus: list[dict] | None = None) -> tuple[list[dict], list[str]]:
+    """Rows of the peers table, and one line per peer that is not installed.
+
+    A vector the peer fails, but whose twin in another convention (same input, ``details.same_input``,
+    looked up in ``corpus``, default ``vectors``) it passes, is a *convention difference*: listed in the
+    row's ``convention``, counted neither as passed nor as failed."""
+    lookup = {v["id"]: v for v in (corpus if corpus is not None else vectors)}
     rows, missing = [], []
     for peer in PEERS:
         if names and peer.name not in names:
@@ -178,25 +265,16 @@ def grade_peers(vectors: list[dict], names: list[str] | None = None) -> tuple[li
             missing.append(f"peer {peer.name}: {peer.distribution} is not installed "
                            "(pip install 'dqverify[peers]'); skipped")
             continue
-        passed, worst, first, conventions, failed = 0, 0.0, None, [], []
+        passed, worst, first, conventions, failed, matched = 0, 0.0, None, [], [], set()
         for v in covered:
-            try:
-                with np.errstate(all="ignore"):
-                    answers = peer.solve(v)
-                graded = {**v, "outputs": {k: s for k, s in v["outputs"].items() if k in answers}}
-                grade = grade_vector(graded, answers)
-                error = max((r["error"] for r in grade["outputs"].values()), default=0.0)
-                ok = grade["passed"]
-                why = "; ".join(f"{k} err {r['error']:.3g} > tol {r['tolerance']:.3g}"
-                                for k, r in grade["outputs"].items() if not r["passed"])
-                if any(not np.all(np.isfinite(np.asarray(a, float))) for a in answers.values()):
-                    why = "NaN or inf in the answer; " + why
-            except Exception as error_:         # a peer crashing on a vector fails that vector
-                ok, error, why = False, math.inf, f"raised {type(error_).__name__}: {str(error_)[:80]}"
-            conv = [k for k in peer.convention if k in v["outputs"]]
-            if conv and not ok:
-                conventions.append(v["id"])
-                continue
+            ok, error, why, answers = _attempt(peer, v)
+            if not ok:
+                other = _other_convention(v, answers, lookup)
+                legacy = [peer.convention[k] for k in peer.convention if k in v["outputs"]]
+                if other is not None or legacy:
+                    conventions.append(v["id"])
+                    matched.add(other or ", ".join(legacy))
+                    continue
             passed += ok
             worst = max(worst, error)
             if not ok:
@@ -206,22 +284,29 @@ def grade_peers(vectors: list[dict], names: list[str] | None = None) -> tuple[li
         rows.append({"family": covered[0]["family"], "peer": peer.name, "distribution": peer.distribution,
                      "version": version, "call": peer.note, "passed": passed, "graded": len(covered),
                      "worst_error": worst, "first_failure": first[0] if first else None,
-                     "failure": first[1] if first else None, "convention": conventions, "failed": failed,
+                     "failure": first[1] if first else None, "convention": conventions,
+                     "convention_matched": sorted(matched), "failed": failed,
                      "reproducer": (f"dqverify oracle peers DIR --peers {peer.name} --vectors {first[0]}"
                                     if first else None)})
     return rows, missing
 
 
 def table_markdown(rows: list[dict]) -> str:
-    lines = ["| family | peer (version) | call | vectors passed | worst error | first failing vector | reproducer |",
-             "|---|---|---|---|---|---|---|"]
+    """The peers table.  ``vectors passed`` counts the passes among all graded vectors; a convention
+    difference (the answer equals the reference of another convention for the same input) has its own
+    column and is not a failure; ``worst error`` is over the vectors that are not convention differences."""
+    lines = ["| family | peer (version) | call | vectors passed | convention differences (not failures) | "
+             "worst error | first failing vector | reproducer |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         fail = f"`{r['first_failure']}`: {r['failure']}" if r["first_failure"] else "none"
         if len(r["failed"]) > 1:
             fail += f" (all failing: {', '.join(r['failed'])})"
+        conv = "none"
         if r["convention"]:
-            fail += f"; convention difference (not a failure): {', '.join(r['convention'])}"
+            matched = " / ".join(r.get("convention_matched") or ["other convention's"])
+            conv = f"{len(r['convention'])}, answers equal the {matched} reference: {', '.join(r['convention'])}"
         repro = f"`{r['reproducer']}`" if r["reproducer"] else ""
         lines.append(f"| {r['family']} | {r['peer']} ({r['distribution']} {r['version']}) | {r['call']} | "
-                     f"{r['passed']} of {r['graded']} | {r['worst_error']:.3g} | {fail} | {repro} |")
+                     f"{r['passed']} of {r['graded']} | {conv} | {r['worst_error']:.3g} | {fail} | {repro} |")
     return "\n".join(lines) + "\n"

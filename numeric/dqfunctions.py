@@ -475,6 +475,33 @@ class DualQuaternion:
         b = _qadd(qmul(d_par, inv), _qscale(d_perp, 1 / (tier.exp(a0) * sinc)))
         return DualQuaternion(a, b)
 
+    # --- the decoupled convention of DQ Robotics (additive, issue #18) ---------------------------------
+    def exp_decoupled(self, ctx: Any = None) -> "DualQuaternion":
+        """DQ Robotics' ``exp`` (decoupled): ``exp_D(a + b eps) = e^a + eps b e^a``.
+
+        For pure ``a = (theta/2) n`` and ``b = t/2`` this is the rotation ``r = e^a`` followed by the
+        translation ``t`` in the fixed frame, ``r + (eps/2) t r``.  It is *not* the power series
+        :meth:`exp` (paper sdqo's standard function): the two agree exactly when ``b`` is parallel to
+        ``a`` (or either is 0).  Inverse of :meth:`log_decoupled`.
+        """
+        tier = _tier(ctx)
+        a = tuple(tier.scalar(c) for c in self.st)
+        b = tuple(tier.scalar(c) for c in self.du)
+        ea = quaternion_exp(a, ctx)
+        return DualQuaternion(ea, qmul(b, ea))
+
+    def log_decoupled(self, ctx: Any = None) -> "DualQuaternion":
+        """DQ Robotics' ``log`` (decoupled): ``log_D(q + q_d eps) = ln q + eps q_d q^-1``; for a unit
+        dual quaternion ``(theta/2) n + eps t/2`` with ``t = 2 q_d q^*`` the fixed-frame translation.
+
+        Not paper sdqo's (9) either, whose dual part is the body-frame ``p^b / 2 = q^* q_d``.
+        Raises ``ValueError`` like :meth:`log`.
+        """
+        tier = _tier(ctx)
+        q = tuple(tier.scalar(c) for c in self.st)
+        qd = tuple(tier.scalar(c) for c in self.du)
+        return DualQuaternion(quaternion_log(q, ctx), qmul(qd, qinv(q)))
+
     # --- comparison ------------------------------------------------------------------------------
     def max_abs_difference(self, other: "DualQuaternion") -> float:
         """Largest componentwise ``|self - other|`` as a float (reporting only)."""

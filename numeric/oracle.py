@@ -23,7 +23,7 @@ from __future__ import annotations
 import decimal
 import math
 from fractions import Fraction
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import mpmath
 import numpy as np
@@ -44,7 +44,7 @@ SCHEMA_ID = VECTORS_SCHEMA
 COMPONENTS = ["st.1", "st.i", "st.j", "st.k", "I.1", "I.i", "I.j", "I.k"]
 DIGITS = 50
 UNIT_ROUNDOFF = FLOAT64.eps
-FAMILIES = ("axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig", "handeye")
+FAMILIES = ("axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig", "handeye", "dq-exp-log")
 _NCOMP = {"dq": 8, "q": 4}
 
 
@@ -152,6 +152,40 @@ FAMILY_DOCS: dict[str, dict] = {
                    "entry is 1.",
         "outputs": {"X": ("matrix", "4 x 4 homogeneous transform"),
                     "Y": ("matrix", "`handeye-axyb` only: 4 x 4 homogeneous transform")},
+    },
+    "dq-exp-log": {
+        "problem": "Exponential and logarithm of one dual quaternion `x = a + b eps` (a 1 x 1 `dq` value: a = st, "
+                   "b = I), in two conventions; the operation names the function and the convention "
+                   "(`details.convention` repeats it). Notation: `alpha = |Im a|`, `u = Im a / alpha` (a unit "
+                   "imaginary quaternion), and for a quaternion d, with `s = d.i u.i + d.j u.j + d.k u.k`: "
+                   "`d_par = d.1 + s u` (its part in span{1, u}) and `d_perp = Im d - s u`. "
+                   "**Power series** (paper sdqo, Section 3: the standard dual quaternion functions; "
+                   "`e^q = cos|q| + (q/|q|) sin|q|` for imaginary q, (1)-(2)). Operation `dq-exp`: x is pure "
+                   "(`st.1 = I.1 = 0`) and `exp(x) = sum_k x^k / k!`; in closed form "
+                   "`exp(x) = e^a + eps (b_par e^a + (sin(alpha) / alpha) b_perp)` (`1 + b eps` when a = 0). "
+                   "Operation `dq-log`: x is a unit dual quaternion `q + q_d eps` (`|q| = 1`, "
+                   "`Re(conj(q) q_d) = 0`, q != -1) and `log(x)` is the principal logarithm, the unique pure "
+                   "`a + b eps` with `exp(a + b eps) = x` and `|a| < pi`: `alpha = atan2(|Im q|, q.1)` in [0, pi), "
+                   "`a = alpha u` with `u = Im q / |Im q|`, and `b = d_par conj(q) + (alpha / sin(alpha)) d_perp` "
+                   "for `d = q_d` (`a = 0`, `b = q_d` when q = 1). "
+                   "**Decoupled** (DQ Robotics' `exp` and `log`). Operation `dq-exp-decoupled`: "
+                   "`exp_D(a + b eps) = e^a + (b e^a) eps`. Operation `dq-log-decoupled`: "
+                   "`log_D(q + q_d eps) = alpha u + (q_d conj(q)) eps`, the same standard part as the principal "
+                   "log (half the rotation angle theta = 2 alpha times the axis) and half the fixed-frame "
+                   "translation `t = 2 q_d conj(q)` as dual part. Each convention is consistent with itself "
+                   "(`exp_D(log_D(x)) = x`), but the two differ unless b (for the log: the translation) is parallel "
+                   "to u or either is 0 (`details.conventions_agree`). Neither is paper sdqo's (9), "
+                   "`ln x = (theta x_axis + eps p^b) / 2` with the body-frame `p^b = 2 conj(q) q_d`, which is the "
+                   "power-series log only in that parallel case. No sign is normalized: the log is that of x "
+                   "itself, not of -x (the same rigid motion). Every input is given in both conventions: "
+                   "`details.same_input` names the vector of the other convention. Edge cases: small angle "
+                   "(alpha = 1e-6 for exp, about 2e-7 for log), theta near pi and exactly pi, zero translation, pure translation (a = 0), "
+                   "translation parallel to the axis, and theta near 2 pi (alpha near pi, where the principal log "
+                   "is ill-conditioned: see `cond`).",
+        "outputs": {"exp": ("matrix", "operations `dq-exp` and `dq-exp-decoupled`: exp(x), a unit dual quaternion "
+                                      "(1 x 1)"),
+                    "log": ("matrix", "operations `dq-log` and `dq-log-decoupled`: log(x), a pure dual quaternion "
+                                      "(1 x 1, `st.1 = I.1 = 0`)")},
     },
 }
 
@@ -660,6 +694,204 @@ def _family_handeye(rng) -> list[dict]:
     out.append(_vector("handeye", "handeye-axyb-01", "axyb-01", "handeye-axyb",
                        "robot-world/hand-eye AX = YB from 4 noise-free poses (A_i = Y B_i X^-1), X and Y known",
                        inputs, outputs, _tolerance(1e4, 1.0, 1, _scale(*outputs.values()), "noise-free exact data: cond = 1")))
+    # a second AX = YB vector (OpenCV's calibrateRobotWorldHandEye is graded on these): 5 poses, one of them
+    # a rotation by exactly 180 degrees, translations up to 2 (drawn after axyb-01, so the others stay)
+    Bs = [_pose(_UNIT_QUATS[i], tvals()) for i in (1, 3, 5, 6, 0)]
+    As = [Y @ B @ _inv_pose(X) for B in Bs]
+    inputs = {"A": encode_exact("real", np.stack(As)), "B": encode_exact("real", np.stack(Bs))}
+    outputs = {"X": encode_exact("real", X), "Y": encode_exact("real", Y)}
+    out.append(_vector("handeye", "handeye-axyb-02", "axyb-02", "handeye-axyb",
+                       "robot-world/hand-eye AX = YB from 5 noise-free poses (A_i = Y B_i X^-1), one rotation by "
+                       "exactly 180 degrees, X and Y known",
+                       inputs, outputs, _tolerance(1e4, 1.0, 1, _scale(*outputs.values()), "noise-free exact data: cond = 1")))
+    return out
+
+
+# --- exp and log of dual quaternions in two conventions (issue #18) -------------------------------------
+#: operation -> (function, convention); the closed forms are in ``FAMILY_DOCS["dq-exp-log"]``.
+EXPLOG_OPERATIONS = {"dq-exp": ("exp", "power-series"), "dq-log": ("log", "power-series"),
+                     "dq-exp-decoupled": ("exp", "decoupled"), "dq-log-decoupled": ("log", "decoupled")}
+#: Binary precision of the ball enclosures of the exp/log reference answers.
+EXPLOG_PREC = 200
+
+
+def _explog_closed_form(op: str, x: Sequence[Any], tier, axis_zero: bool) -> list:
+    """The 8 components of ``op(x)`` for the 8 components ``x`` (values of ``tier``), by the closed forms of
+    ``FAMILY_DOCS["dq-exp-log"]``.  A reference written here on its own, apart from
+    :mod:`numeric.dqfunctions` (whose float64 methods are this project's candidate).
+
+    Power series, paper sdqo Section 3 with (1)-(2): ``exp(a + b eps) = e^a + eps (b_par e^a + e^{a0}
+    sinc(alpha) b_perp)``, and the principal log inverting it; decoupled (DQ Robotics):
+    ``exp_D(a + b eps) = e^a + eps b e^a``, ``log_D(q + q_d eps) = ln q + eps q_d q^-1``.  Both are written
+    for every appreciable input (not only pure / unit ones), so that the Jacobian of the 8 -> 8 map is
+    defined at a rounded input.  ``axis_zero`` says (from the exact input) that ``Im`` of the standard
+    part vanishes, so that no comparison of a ball with 0 is needed.
+    """
+    from .dqfunctions import qmul
+
+    func, convention = EXPLOG_OPERATIONS[op]
+    with tier.context():
+        st, du = tuple(x[:4]), tuple(x[4:])
+        zero = 0 * st[0]
+        if func == "exp":
+            scale = tier.exp(st[0])
+            if axis_zero:
+                return [scale, zero, zero, zero] + [scale * c for c in du]
+            alpha = tier.sqrt(st[1] * st[1] + st[2] * st[2] + st[3] * st[3])
+            u = tuple(c / alpha for c in st[1:])
+            sin = tier.sin(alpha)
+            ea = (scale * tier.cos(alpha), scale * sin * u[0], scale * sin * u[1], scale * sin * u[2])
+            if convention == "decoupled":
+                return list(ea) + list(qmul(du, ea))
+            along = du[1] * u[0] + du[2] * u[1] + du[3] * u[2]
+            par = (du[0], along * u[0], along * u[1], along * u[2])
+            perp = (zero, du[1] - par[1], du[2] - par[2], du[3] - par[3])
+            sinc = scale * sin / alpha
+            return list(ea) + [p + sinc * r for p, r in zip(qmul(par, ea), perp)]
+        n2 = st[0] * st[0] + st[1] * st[1] + st[2] * st[2] + st[3] * st[3]
+        real = tier.log(n2) / 2
+        inv = (st[0] / n2, -st[1] / n2, -st[2] / n2, -st[3] / n2)
+        if axis_zero:
+            return [real, zero, zero, zero] + list(qmul(du, inv))
+        r = tier.sqrt(st[1] * st[1] + st[2] * st[2] + st[3] * st[3])
+        alpha = tier.atan2(r, st[0])
+        u = tuple(c / r for c in st[1:])
+        a = [real, alpha * u[0], alpha * u[1], alpha * u[2]]
+        if convention == "decoupled":
+            return a + list(qmul(du, inv))
+        along = du[1] * u[0] + du[2] * u[1] + du[3] * u[2]
+        par = (du[0], along * u[0], along * u[1], along * u[2])
+        perp = (zero, du[1] - par[1], du[2] - par[2], du[3] - par[3])
+        factor = alpha / (tier.sqrt(n2) * tier.sin(alpha))            # 1 / (e^{a0} sinc(alpha))
+        return a + [p + factor * c for p, c in zip(qmul(par, inv), perp)]
+
+
+def explog_reference(op: str, x: Sequence[Fraction]):
+    """Ball enclosures (python-flint ``arb``, :data:`EXPLOG_PREC` bits) of the 8 components of ``op(x)``
+    for exact rational ``x``."""
+    ball = ball_tier(EXPLOG_PREC)
+    fx = [to_fraction(c) for c in x]
+    return _explog_closed_form(op, [ball.scalar(c) for c in fx], ball, all(c == 0 for c in fx[1:4]))
+
+
+def explog_condition(op: str, x: Sequence[Fraction]) -> float:
+    """``max(1, ||J||_2)`` for the Jacobian J of the 8 -> 8 real map ``op`` at ``x``: central differences
+    of the closed form in mpmath at 40 digits (step 1e-15: the error is about 1e-25, the value only
+    sets a tolerance)."""
+    from .tiers import MpTier
+
+    mp = MpTier(40)
+    h = mp.scalar(Fraction(1, 10 ** 15))
+    base = [mp.scalar(to_fraction(c)) for c in x]
+    J = np.zeros((8, 8))
+    for k in range(8):
+        cols = []
+        for sign in (1, -1):
+            point = list(base)
+            point[k] = point[k] + sign * h
+            cols.append(_explog_closed_form(op, point, mp, all(c == 0 for c in point[1:4])))
+        J[:, k] = [float((p - m) / (2 * h)) for p, m in zip(*cols)]
+    return max(1.0, float(np.linalg.svd(J, compute_uv=False)[0]))
+
+
+_W = {1: (2, 3, 6, 7), 2: (1, 4, 8, 9), 3: (2, 6, 9, 11), 4: (6, 2, 3, 7)}     # rational unit directions
+
+
+def _direction(k: int, scale: Fraction | int = 1) -> tuple:
+    *v, n = _W[k]
+    return tuple(Fraction(c, n) * Fraction(scale) for c in v)
+
+
+def _fr3(*values) -> tuple:
+    return tuple(Fraction(v) for v in values)
+
+
+def _unit_dq(v: tuple, t: tuple) -> list:
+    """The exact unit dual quaternion ``q + (eps/2) t q`` with ``q = ((1 - |v|^2) + 2 v) / (1 + |v|^2)``
+    (a rational point of the unit sphere; ``tan(theta/4) = |v|``) and the fixed-frame translation ``t``."""
+    from .dqfunctions import qmul
+
+    s = sum(c * c for c in v)
+    q = ((1 - s) / (1 + s),) + tuple(2 * c / (1 + s) for c in v)
+    return list(q) + [c / 2 for c in qmul((Fraction(0),) + tuple(t), q)]
+
+
+def _explog_cases() -> list[tuple[str, str, list]]:
+    """(edge case, description, x) for the exponential (pure x) and the logarithm (unit x)."""
+    F = Fraction
+    z3 = _fr3(0, 0, 0)
+    pure = lambda a, b: [F(0), *a, F(0), *b]                           # noqa: E731
+    exp = [("generic-01", "generic: b neither parallel nor orthogonal to a", pure(_direction(2, F(9, 10)), _fr3(F(1, 2), F(-3, 4), F(1, 5)))),
+           ("small-angle-01", "small angle: |a| = 1e-6 (theta = 2e-6)", pure(_direction(1, F(1, 10 ** 6)), _fr3(F(3, 10), F(1, 4), F(-1, 2)))),
+           ("near-pi-01", "theta = 2|a| = 3.1414, near pi", pure(_direction(3, F(15707, 10000)), _fr3(F(-1, 5), F(2, 5), F(7, 10)))),
+           ("zero-translation-01", "zero translation: b = 0", pure(_direction(4, F(6, 5)), z3)),
+           ("pure-translation-01", "pure translation: a = 0", pure(z3, _fr3(F(1, 4), F(-1, 2), F(3, 5)))),
+           ("parallel-01", "b parallel to a (the two conventions agree)", pure(_direction(1, F(7, 10)), _direction(1, F(5, 4)))),
+           ("near-2pi-01", "theta = 2|a| = 6.28, near 2 pi", pure(_direction(2, F(314, 100)), _fr3(F(1, 3), F(1, 3), F(-2, 3))))]
+    log = [("generic-01", "generic rotation (theta about 2.3) and translation",
+            _unit_dq(_fr3(F(1, 3), F(-1, 2), F(1, 5)), _fr3(F(1, 2), 1, F(-3, 2)))),
+           ("small-angle-01", "small angle: theta = 4 atan(1e-7), about 4e-7",
+            _unit_dq(_direction(1, F(1, 10 ** 7)), _fr3(F(3, 10), F(-1, 5), F(1, 2)))),
+           ("near-pi-01", "theta = 4 atan(0.9999), just below pi",
+            _unit_dq(_direction(3, F(9999, 10000)), _fr3(1, F(1, 2), F(-1, 4)))),
+           ("pi-01", "theta = pi exactly (st.1 = 0)", _unit_dq(_direction(1), _fr3(F(-1, 2), F(1, 5), F(2, 5)))),
+           ("zero-translation-01", "zero translation", _unit_dq(_fr3(F(1, 2), F(1, 4), F(-1, 3)), z3)),
+           ("pure-translation-01", "pure translation: q = 1", _unit_dq(z3, _fr3(F(2, 5), F(-3, 10), 1))),
+           ("parallel-01", "translation parallel to the rotation axis (the two conventions agree)",
+            _unit_dq(_direction(2, F(2, 5)), _direction(2, F(3, 2)))),
+           ("near-2pi-01", "theta = 4 atan(1000), within 0.004 of 2 pi: the principal log is ill-conditioned",
+            _unit_dq(_direction(1, 1000), _fr3(F(1, 2), F(-1, 2), F(1, 4))))]
+    return [("exp", *c) for c in exp] + [("log", *c) for c in log]
+
+
+def _explog_value(components: list, pure: bool) -> dict:
+    """Encode 8 balls as a 1 x 1 ``dq`` value; for a log (``pure``) the real components are exactly 0
+    (``Re ln q = ln|q| = 0`` and ``Re b = 0`` by (6)), which is checked on the balls and then stored exactly."""
+    ball = ball_tier(EXPLOG_PREC)
+    values = list(components)
+    if pure:
+        for c in (0, 4):
+            if not values[c].contains(0):                      # pragma: no cover - generator invariant
+                raise ArithmeticError("the log of a unit dual quaternion has a nonzero real part")
+            values[c] = ball.scalar(0)
+    data = np.empty((8, 1, 1), dtype=object)
+    for c, v in enumerate(values):
+        data[c, 0, 0] = v
+    return _encode_ball_matrix(DQMatrix(data, ball))
+
+
+def _family_explog(rng) -> list[dict]:
+    del rng                                                    # every input is fixed: the edge cases are chosen
+    out = []
+    for func, case, text, x in _explog_cases():
+        refs = {op: explog_reference(op, x) for op, (f, _) in EXPLOG_OPERATIONS.items() if f == func}
+        ops = list(refs)
+        gap = max(abs(float(p.mid() - q.mid())) for p, q in zip(*refs.values()))
+        agree = gap < 1e-40
+        if func == "exp":
+            theta = 2 * math.sqrt(sum(float(c) ** 2 for c in x[1:4]))
+        else:
+            theta = 2 * math.atan2(math.sqrt(sum(float(c) ** 2 for c in x[1:4])), float(x[0]))
+        for op in ops:
+            convention = EXPLOG_OPERATIONS[op][1]
+            suffix = "" if convention == "power-series" else "-decoupled"
+            member = f"{func}{suffix}-{case}"
+            twin_op = next(o for o in ops if o != op)
+            twin = f"dq-exp-log-{func}{'' if EXPLOG_OPERATIONS[twin_op][1] == 'power-series' else '-decoupled'}-{case}"
+            inputs = {"x": encode_exact("dq", np.asarray(x, dtype=object).reshape(8, 1, 1))}
+            outputs = {func: _explog_value(refs[op], pure=func == "log")}
+            cond = explog_condition(op, x)
+            what = ("power series, paper sdqo (standard dual quaternion functions)" if convention == "power-series"
+                    else "decoupled convention (DQ Robotics)")
+            out.append(_vector("dq-exp-log", f"dq-exp-log-{member}", member, op,
+                               f"{'exp of a pure' if func == 'exp' else 'principal log of a unit'} dual quaternion, "
+                               f"{what}; {text}", inputs, outputs,
+                               _tolerance(64, cond, 1, _scale(inputs["x"], *outputs.values()),
+                                          "cond = max(1, 2-norm of the Jacobian of the 8 -> 8 real map at x; mpmath, "
+                                          "central differences); scale = max(1, max|x|, max|output|)"),
+                               {"convention": convention, "function": func, "same_input": twin,
+                                "conventions_agree": bool(agree), "rotation_angle": theta,
+                                "reference": f"closed form in ball arithmetic (python-flint arb, {EXPLOG_PREC} bits)"}))
     return out
 
 
@@ -854,6 +1086,7 @@ def _large_axyb_hermitian(rng, n: int) -> dict:
 _BUILDERS: dict[str, Callable] = {
     "axyb": _family_axyb, "axyb-hermitian": _family_axyb_hermitian, "dqsys": _family_dqsys,
     "products": _family_products, "qrank-pinv": _family_qrank, "dq-eig": _family_dqeig, "handeye": _family_handeye,
+    "dq-exp-log": _family_explog,
 }
 
 
@@ -940,6 +1173,13 @@ def float64_answers(vector: dict) -> dict[str, np.ndarray]:
             return {"X": np.asarray(handeye.solve_handeye_axxb(As, Bs).X, float)}
         res = handeye.solve_handeye_axyb(As, Bs)
         return {"X": np.asarray(res.X, float), "Y": np.asarray(res.Y, float)}
+    if op in EXPLOG_OPERATIONS:
+        from .dqfunctions import DualQuaternion
+
+        x = DualQuaternion.from_vector8([float(c) for c in reference_array(inp["x"]).reshape(-1)])
+        func, convention = EXPLOG_OPERATIONS[op]
+        name = func if convention == "power-series" else f"{func}_decoupled"
+        return {func: np.asarray(getattr(x, name)().to_vector8(), float).reshape(8, 1, 1)}
     raise ValueError(f"unknown operation {op!r}")
 
 
@@ -1010,7 +1250,7 @@ VECTOR_SCHEMA: dict = {
         "family": {"enum": list(FAMILIES)},
         "member": {"type": "string"},
         "operation": {"enum": ["axyb", "axyb-hermitian", "dqsys", "products", "qrank-pinv", "dq-eig",
-                               "handeye-axxb", "handeye-axyb"]},
+                               "handeye-axxb", "handeye-axyb", *EXPLOG_OPERATIONS]},
         "description": {"type": "string"},
         "components": {"const": COMPONENTS},
         "digits": {"const": DIGITS},

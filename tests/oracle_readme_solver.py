@@ -153,4 +153,25 @@ def solve(vector: dict) -> dict[str, np.ndarray]:
         if len(parts) == 2:
             out["Y"] = parts[1] / scale
         return out
+    if op.startswith(("dq-exp", "dq-log")):                   # the dq-exp-log family, from its closed forms
+        x = inp["x"][0, 0]
+        a, b = x[:4], x[4:]
+        alpha = np.linalg.norm(a[1:])
+        u = np.concatenate([[0.0], a[1:] / alpha]) if alpha else np.zeros(4)
+        if op.startswith("dq-exp"):
+            ea = np.concatenate([[np.cos(alpha)], np.sin(alpha) * u[1:]])
+            if op == "dq-exp-decoupled" or not alpha:
+                dual = qmul(b[None, None], ea[None, None])[0, 0]
+            else:
+                par = np.concatenate([[b[0]], (b[1:] @ u[1:]) * u[1:]])
+                dual = qmul(par[None, None], ea[None, None])[0, 0] + np.sin(alpha) / alpha * (b - par)
+            return {"exp": np.concatenate([ea, dual])[None, None]}
+        angle = np.arctan2(alpha, a[0])
+        conj = a * [1, -1, -1, -1]
+        if op == "dq-log-decoupled" or not alpha:
+            dual = qmul(b[None, None], conj[None, None])[0, 0]
+        else:
+            par = np.concatenate([[b[0]], (b[1:] @ u[1:]) * u[1:]])
+            dual = qmul(par[None, None], conj[None, None])[0, 0] + angle / np.sin(angle) * (b - par)
+        return {"log": np.concatenate([angle * u, dual])[None, None]}
     raise ValueError(f"unknown operation {op}")

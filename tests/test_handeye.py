@@ -12,7 +12,9 @@ Seeds are fixed in the test bodies.  Tolerances, as measured (OpenCV 5.1.0, nump
 * opencv-regression-24871: the exact answer to 1e-9 (observed 2e-15);
 * tabb vs the published AA_RPI X/Z: paper's method observed 0.545 / 0.503 deg and 33.6 / 36.9 /
   34.8 mm (asserted < 0.6 deg and < 40 mm); the default's residuals within 2% of the paper's;
-* ``method="paper"`` reproduces the values of the two-stage solver before issue #17 to 1e-12.
+* ``method="paper"`` agrees with an independent mpmath implementation of paper sdqo's two-stage method
+  written in this file (to 1e-10 asserted on noisy poses), which is itself exact on noise-free poses
+  (1e-12 asserted), and ``method="paper"`` recovers the truth on noise-free poses (1e-9).
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ import json
 import sys
 from pathlib import Path
 
+import mpmath
 import numpy as np
 import pytest
 
@@ -483,26 +486,161 @@ def test_cli_bad_inputs(tmp_path):
 
 # --- issue #17: the default method, diagnostics and warnings, robust, uncertainty ----------------------
 
-# X (and Y) of the two-stage solver before issue #17 on synthetic_poseset(20240607, n=8, 0.3, 0.003):
-PREVIOUS_AXXB_X = [[-0.980802347006068, 0.1588166247339, -0.113154919537418, 0.027500077942709],
-                   [0.092814403204864, -0.130134120721408, -0.98714264277347, 0.264428871177776],
-                   [-0.171499978615488, -0.978694227188552, 0.11289538078544, 0.059700741540461]]
-PREVIOUS_AXYB_X = [[-0.587987469345532, -0.673400726333707, -0.448109582207158, -0.780928523706566],
-                   [-0.526186363171229, 0.739189854931932, -0.420388236726891, 0.599687803978887],
-                   [0.614327801019353, -0.011393864091911, -0.788968651313715, -1.14091247414382]]
-PREVIOUS_AXYB_Y = [[-0.980802347006068, 0.092814403204865, -0.171499978615487, 0.013512838982506],
-                   [0.158816624733899, -0.130134120721407, -0.978694227188553, 0.08846630574804],
-                   [-0.113154919537419, -0.98714264277347, 0.112895380785439, 0.257093399430163]]
+# An independent implementation of paper sdqo's hand-eye method (Section 5: (26)-(29) solved by the
+# two-stage method of Theorem 4.1, stage 2 read as least squares of the dual residual, as in
+# sec5/two-stage/corrected), written here from the paper in mpmath at 30 digits and sharing no code
+# with numeric/handeye.py: the quaternion product from i^2 = j^2 = k^2 = ijk = -1, the rotation
+# quaternion by Shepperd's method, the stage matrices built column by column from the maps, stage 1
+# by mpmath's symmetric eigensolver, stage 2 by the normal equations, and for AX = YB the signs
+# started from an AX = XB solve on the relative motions A_1^-1 A_i X = X B_1^-1 B_i.
+_MP = mpmath.MPContext()
+_MP.dps = 30
 
 
-def test_paper_method_reproduces_previous_result():
+def _mq(p, q):
+    """Hamilton product of two 4-lists (q0 + q1 i + q2 j + q3 k)."""
+    a0, a1, a2, a3 = p
+    b0, b1, b2, b3 = q
+    return [a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3, a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1, a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0]
+
+
+def _mq_conj(q):
+    return [q[0], -q[1], -q[2], -q[3]]
+
+
+def _mp_dq(T):
+    """(q, q_d) with R v = q v q^* and q_d = t q / 2 (paper (7) with p^b = R^T t), Shepperd's method."""
+    R = [[_MP.mpf(float(T[i][j])) for j in range(3)] for i in range(3)]
+    t = [0] + [_MP.mpf(float(T[i][3])) for i in range(3)]
+    tr = R[0][0] + R[1][1] + R[2][2]
+    k = max(range(4), key=lambda c: tr if c == 0 else R[c - 1][c - 1])
+    if k == 0:
+        w = _MP.sqrt(1 + tr) / 2
+        q = [w, (R[2][1] - R[1][2]) / (4 * w), (R[0][2] - R[2][0]) / (4 * w), (R[1][0] - R[0][1]) / (4 * w)]
+    else:
+        i, j, l = k - 1, k % 3, (k + 1) % 3
+        s = _MP.sqrt(1 + R[i][i] - R[j][j] - R[l][l]) * 2
+        q = [0] * 4
+        q[0] = (R[l][j] - R[j][l]) / s
+        q[1 + i], q[1 + j], q[1 + l] = s / 4, (R[j][i] + R[i][j]) / s, (R[l][i] + R[i][l]) / s
+    return q, [c / 2 for c in _mq(t, q)]
+
+
+def _mp_matrix_of(apply, n_in):
+    """The real matrix of a linear map of n_in unknowns (column by column) and its value at 0."""
+    zero = apply([_MP.mpf(0)] * n_in)
+    cols = []
+    for k in range(n_in):
+        e = [_MP.mpf(0)] * n_in
+        e[k] = _MP.mpf(1)
+        cols.append([v - z for v, z in zip(apply(e), zero)])
+    return _MP.matrix([[cols[k][r] for k in range(n_in)] for r in range(len(zero))]), _MP.matrix(zero)
+
+
+def _mp_smallest_eigvec(rows):
+    M = sum((C.T * C for C in rows), _MP.zeros(rows[0].cols))
+    w, V = _MP.eigsy(M)
+    k = min(range(M.rows), key=lambda i: w[i])
+    return [V[r, k] for r in range(M.rows)]
+
+
+def _mp_lstsq(J, r0):
+    return _MP.lu_solve(J.T * J, -(J.T * r0))
+
+
+def _mp_homogeneous(q, t):
+    n = _MP.sqrt(sum(c * c for c in q))
+    w, x, y, z = (c / n for c in q)
+    R = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+         [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+         [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+    return np.array([[float(R[i][j]) for j in range(3)] + [float(t[i])] for i in range(3)] + [[0, 0, 0, 1]])
+
+
+def _mp_signs(a, b, qx, qy):
+    return [1 if sum(u * v for u, v in zip(_mq(ai[0], qx), _mq(qy, bi[0]))) >= 0 else -1 for ai, bi in zip(a, b)]
+
+
+def _mp_axxb(As, Bs):
+    """(28) by the two-stage method: X (4 x 4)."""
+    a, b = [_mp_dq(A) for A in As], [_mp_dq(B) for B in Bs]
+    s = [1 if ai[0][0] * bi[0][0] >= 0 else -1 for ai, bi in zip(a, b)]   # Re a_i = Re b_i for the right sign
+    for _ in range(10):
+        rows = [_mp_matrix_of(lambda q, ai=ai, bi=bi, si=si: [si * u - v for u, v in zip(_mq(ai[0], q), _mq(q, bi[0]))], 4)[0]
+                for ai, bi, si in zip(a, b, s)]
+        q = _mp_smallest_eigvec(rows)
+        new = _mp_signs(a, b, q, q)
+        if new == s:
+            break
+        s = new
+
+    def dual(t):                                  # dual parts of s_i a^_i x^ - x^ b^_i with x_d = t q / 2
+        qd = [c / 2 for c in _mq([0, *t], q)]
+        out = []
+        for ai, bi, si in zip(a, b, s):
+            out += [si * (u + v) - (w + z) for u, v, w, z in zip(_mq(ai[0], qd), _mq(ai[1], q), _mq(q, bi[1]), _mq(qd, bi[0]))]
+        return out
+
+    t = _mp_lstsq(*_mp_matrix_of(dual, 3))
+    return _mp_homogeneous(q, t)
+
+
+def _mp_axyb(As, Bs):
+    """(29) by the two-stage method: (X, Y)."""
+    a, b = [_mp_dq(A) for A in As], [_mp_dq(B) for B in Bs]
+    rel_a = [np.linalg.inv(As[0]) @ A for A in As[1:]]
+    rel_b = [np.linalg.inv(Bs[0]) @ B for B in Bs[1:]]
+    qx = _mp_dq(_mp_axxb(rel_a, rel_b))[0]
+    qy = _mq(_mq(a[0][0], qx), _mq_conj(b[0][0]))
+    s = _mp_signs(a, b, qx, qy)
+    for _ in range(10):
+        rows = [_mp_matrix_of(lambda z, ai=ai, bi=bi, si=si: [si * u - v for u, v in zip(_mq(ai[0], z[:4]), _mq(z[4:], bi[0]))], 8)[0]
+                for ai, bi, si in zip(a, b, s)]
+        z = _mp_smallest_eigvec(rows)
+        nx, ny = _MP.sqrt(sum(c * c for c in z[:4])), _MP.sqrt(sum(c * c for c in z[4:]))
+        qx, qy = [c / nx for c in z[:4]], [c / ny for c in z[4:]]
+        new = _mp_signs(a, b, qx, qy)
+        if new == s:
+            break
+        s = new
+
+    def dual(t):
+        qxd, qyd = [c / 2 for c in _mq([0, *t[:3]], qx)], [c / 2 for c in _mq([0, *t[3:]], qy)]
+        out = []
+        for ai, bi, si in zip(a, b, s):
+            out += [si * (u + v) - (w + z) for u, v, w, z in zip(_mq(ai[0], qxd), _mq(ai[1], qx), _mq(qy, bi[1]), _mq(qyd, bi[0]))]
+        return out
+
+    t = _mp_lstsq(*_mp_matrix_of(dual, 6))
+    return _mp_homogeneous(qx, t[:3]), _mp_homogeneous(qy, t[3:])
+
+
+def test_independent_paper_method_is_exact_on_noise_free_poses():
+    """The reference itself: noise-free poses, where (28) and (29) have the exact minimum 0 at the truth."""
+    ps = bench.synthetic_poseset(7, n=6)
+    assert np.abs(_mp_axxb(*ps.motions()) - ps.truth["cam2gripper"]).max() < 1e-12
+    X, Y = _mp_axyb(*ps.axyb())
+    assert np.abs(X - ps.truth["base2world"]).max() < 1e-12 and np.abs(Y - ps.truth["gripper2cam"]).max() < 1e-12
+
+
+def test_paper_method_agrees_with_an_independent_implementation():
+    # noisy poses: method="paper" against the independent mpmath implementation above (observed 6e-16 for
+    # AX = XB, 2e-15 for AX = YB; the default, refined method differs by 5e-3 / 4e-3, so the check can fail)
     ps = bench.synthetic_poseset(20240607, n=8, rot_deg=0.3, trans=0.003)
     r = solve_handeye_axxb(*ps.motions(), method="paper")
-    assert np.abs(r.X[:3] - np.array(PREVIOUS_AXXB_X)).max() < 1e-12
+    assert np.abs(r.X - _mp_axxb(*ps.motions())).max() < 1e-10
     assert r.method == "paper" and r.refinement is None and r.uncertainty is None
     y = solve_handeye_axyb(*ps.axyb(), method="paper")
-    assert np.abs(y.X[:3] - np.array(PREVIOUS_AXYB_X)).max() < 1e-12
-    assert np.abs(y.Y[:3] - np.array(PREVIOUS_AXYB_Y)).max() < 1e-12
+    X, Y = _mp_axyb(*ps.axyb())
+    assert np.abs(y.X - X).max() < 1e-10
+    assert np.abs(y.Y - Y).max() < 1e-10
+    assert np.abs(solve_handeye_axyb(*ps.axyb()).X - X).max() > 1e-4          # a different method is told apart
+    # noise-free poses: the method must be exact (the truth, to float64 rounding)
+    exact = bench.synthetic_poseset(20240607, n=8)
+    assert np.abs(solve_handeye_axxb(*exact.motions(), method="paper").X - exact.truth["cam2gripper"]).max() < 1e-9
+    e = solve_handeye_axyb(*exact.axyb(), method="paper")
+    assert np.abs(e.X - exact.truth["base2world"]).max() < 1e-9 and np.abs(e.Y - exact.truth["gripper2cam"]).max() < 1e-9
     # the default starts from exactly that solution and records what it changed
     d = solve_handeye_axxb(*ps.motions())
     assert d.method == "refined" and d.refinement["status"] == "converged"

@@ -2,7 +2,10 @@
 
 Expected findings (quatica 1.0.1): its Newton-Schulz pseudoinverses diverge to NaN on the
 rank-deficient vectors, and its real-SVD path, which drops singular values below an absolute
-1e-12, fails the well-scaled vector of condition 1e12.  A peer that is not installed is one line.
+1e-12, fails the well-scaled vector of condition 1e12.  DQ Robotics' exp/log pass every vector of
+the decoupled convention and, in the power-series convention, pass where the two agree and are a
+*convention difference* (not a failure) everywhere else.  OpenCV's calibrateRobotWorldHandEye
+passes the AX = YB vectors.  A peer that is not installed is one line.
 """
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ def run(*argv) -> tuple[int, str, str]:
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory) -> Path:
     directory = tmp_path_factory.mktemp("peers") / "corpus"
-    assert run("export", directory, "--families", "qrank-pinv,products,handeye")[0] == 0
+    assert run("export", directory, "--families", "qrank-pinv,products,handeye,dq-exp-log")[0] == 0
     return directory
 
 
@@ -56,6 +59,54 @@ def test_dqrobotics_and_opencv_pass(corpus):
     code, out, _ = run("peers", corpus, "--peers", "dqrobotics-products,opencv-tsai")
     assert code == 0
     assert "3 of 3" in _row(out, "dqrobotics-products") and "2 of 2" in _row(out, "opencv-tsai")
+
+
+def _cells(out: str, peer: str) -> list[str]:
+    return [c.strip() for c in _row(out, peer).strip("|").split("|")]
+
+
+def test_dqrobotics_exp_log_conventions(corpus):
+    pytest.importorskip("dqrobotics", reason="dqrobotics (the peers extra) is not installed")
+    from dqverify.cli.oracle import load_corpus
+
+    _, vectors = load_corpus(corpus)
+    differ = sorted(v["id"] for v in vectors if v["operation"] in ("dq-exp", "dq-log")
+                    and not v["details"]["conventions_agree"])
+    agree = [v["id"] for v in vectors if v["operation"] in ("dq-exp", "dq-log") and v["details"]["conventions_agree"]]
+    assert len(differ) == 9 and len(agree) == 6
+    code, out, _ = run("peers", corpus, "--peers", "dqrobotics-exp-log,dqrobotics-exp-log-decoupled")
+    assert code == 0
+    own = _cells(out, "dqrobotics-exp-log-decoupled")
+    assert own[3] == "15 of 15" and own[4] == "none" and own[6] == "none"
+    series = _cells(out, "dqrobotics-exp-log")
+    assert series[3] == f"{len(agree)} of 15" and series[6] == "none"          # no failures
+    assert series[4].startswith("9, answers equal the decoupled reference: ")
+    assert sorted(series[4].split(": ", 1)[1].split(", ")) == differ
+
+
+def test_a_wrong_answer_is_a_failure_not_a_convention(corpus, monkeypatch):
+    """An answer that matches neither convention is a failure, even where a twin vector exists."""
+    pytest.importorskip("dqrobotics", reason="dqrobotics (the peers extra) is not installed")
+    import numpy as np
+
+    from dqverify.cli.oracle import load_corpus
+
+    real = oracle_peers.PEERS[[p.name for p in oracle_peers.PEERS].index("dqrobotics-exp-log")]
+
+    def off(vector):
+        return {k: a + 1e-9 for k, a in real.solve(vector).items()}
+
+    monkeypatch.setattr(oracle_peers, "PEERS", (dataclasses.replace(real, solve=off),))
+    rows, _ = oracle_peers.grade_peers(load_corpus(corpus)[1])
+    assert rows[0]["passed"] == 0 and rows[0]["convention"] == [] and len(rows[0]["failed"]) == 15
+    assert np.isfinite(rows[0]["worst_error"])
+
+
+def test_opencv_robot_world_hand_eye_passes(corpus):
+    pytest.importorskip("cv2", reason="opencv-python-headless is not installed")
+    code, out, _ = run("peers", corpus, "--peers", "opencv-rwhe-shah,opencv-rwhe-li", "--families", "handeye")
+    assert code == 0
+    assert "2 of 2" in _row(out, "opencv-rwhe-shah") and "2 of 2" in _row(out, "opencv-rwhe-li")
 
 
 def test_a_missing_peer_is_one_line_and_the_others_run(corpus, monkeypatch):
