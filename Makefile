@@ -16,12 +16,13 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-## Debian packages the reports and their tests need: pdflatex (texlive) and headless Chromium.
+## Debian packages the reports and their tests need: pdflatex (texlive) and headless Chromium;
+## GNU Octave for the MATLAB/Octave client of the oracle (examples/octave, tests/test_octave.py).
 system-deps:
-	@command -v pdflatex >/dev/null && test -x /usr/bin/chromium || { \
+	@command -v pdflatex >/dev/null && test -x /usr/bin/chromium && command -v octave-cli >/dev/null || { \
 	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
-	    apt-get install -y -qq --no-install-recommends chromium texlive-latex-base; \
-	  else echo "need: sudo apt-get install --no-install-recommends chromium texlive-latex-base"; exit 1; fi; }
+	    apt-get install -y -qq --no-install-recommends chromium texlive-latex-base octave; \
+	  else echo "need: sudo apt-get install --no-install-recommends chromium texlive-latex-base octave"; exit 1; fi; }
 
 ## make report: check every claim, then write results, JUnit, HTML, LaTeX and PDF into reports/build/
 ## (the reports are written even when a verdict differs; make still exits 1 then)
@@ -32,7 +33,7 @@ report: $(STAMP) system-deps
 
 ## make test: the test suite (unit tests, doctests, registry lint, CLI, reports in Chromium and pdflatex)
 test: $(STAMP) system-deps
-	$(BIN)/python -m pytest -p no:cacheprovider
+	DQVERIFY_REQUIRE_OCTAVE=1 $(BIN)/python -m pytest -p no:cacheprovider
 
 ## make bench: time the AX - YB = C and AX = B, XC = D solvers against their targets (bench/results.json, bench/axyb.png, bench/dqsys-results.json; see bench/README.md)
 bench: $(STAMP)
