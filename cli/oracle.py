@@ -358,12 +358,17 @@ Write a directory with one `<id>.json` per vector, `{{"outputs": {{"X": [[[...8 
     dqverify oracle verify DIR CANDIDATE --families axyb,axyb-hermitian --vectors dqsys-system-01
     dqverify oracle solve DIR OUT            # dqverify's own float64 answers, as a candidate
 
+MATLAB and Octave users: `examples/octave/` in the dqverify repository has a grader
+(`dqverify_grade.m`) that loads these `.mat` files, calls your function on each vector and grades it
+exactly like `oracle verify`, and a brute-force AX - YB = C solver written from this README alone.
+
 ## Reading a vector
 
 MATLAB:
 
     v = load('vectors/axyb-rankdef-01.mat');
-    X_st1 = squeeze(v.X(1,:,:));          % the st.1 component of X (m x n)
+    [~, m, n] = size(v.X_exact);          % MATLAB drops a trailing singleton dimension of v.X
+    X_st1 = reshape(v.X(1,:), m, n);      % the st.1 component of X (m x n); not squeeze (m = 1)
     X_exact = v.X_exact;                  % cell array of 'p/q' strings, same shape
 
 Python:
