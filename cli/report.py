@@ -5,8 +5,10 @@
 Without ``--results`` the checks run first (``--quick``, ``--seed``, ``--paper``, ``--claim`` as
 for ``dqverify check``), with one progress line per claim on stderr, and the results are also
 written to ``DIR/results.json``.  The report is rendered from the results document only
-(:mod:`reports`), never from printed output.  Every file is written to a temporary name and
-renamed into place.  Bad input raises :class:`dqverify.cli.errors.UsageError` (exit code 2).
+(:mod:`reports`), never from printed output.  Besides the report, ``DIR/badge-<paper>.svg`` per
+paper (:mod:`dqverify.reports.badges`).  Every file is rendered first, then each is written to a
+temporary name and all are renamed into place together.  Bad input raises
+:class:`dqverify.cli.errors.UsageError` (exit code 2).
 """
 from __future__ import annotations
 
@@ -18,6 +20,8 @@ from pathlib import Path
 from dqverify.proofs.model import CheckContext
 from dqverify.proofs.runner import results_document, run_claims
 from dqverify.reports import PdfError, render_report, validate_results
+from dqverify.reports.badges import badge_name
+from dqverify.reports.model import paper_keys
 
 from .claims import PAPERS_HELP, add_paper_options, check_paper_option, exit_code, select_claims
 from .errors import UsageError
@@ -45,7 +49,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     report = subparsers.add_parser(
         "report", help="render the results as HTML, LaTeX and PDF (runs the checks without --results)",
         description="Render a results document (schema dqverify.results/1) into DIR/report.html (one offline "
-                    "file), DIR/report.tex (+ DIR/figures/*.png) and DIR/report.pdf (pdflatex).")
+                    "file), DIR/report.tex (+ DIR/figures/*.png) and DIR/report.pdf (pdflatex), and a status "
+                    "badge per paper, DIR/badge-<paper>.svg.")
     report.add_argument("--results", metavar="FILE", type=Path,
                         help="results JSON written by `dqverify check --json`; without it the checks run first")
     report.add_argument("--output", "--out", dest="out", metavar="DIR", type=Path, default=DEFAULT_OUT,
@@ -114,6 +119,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         document = _run_checks(args)
         validate_results(document, "the checks' results")
+    # the badges' names depend on the papers in the results: checked once those are known
+    refuse_overwrite([(f"the report's {badge_name(key)}", out / badge_name(key)) for key in paper_keys(document)],
+                     [("--results", args.results), ("--bench", args.bench)])
     results = {} if args.results is not None else \
         {"results.json": (json.dumps(document, indent=1, sort_keys=True) + "\n").encode("utf-8")}
     try:
@@ -129,4 +137,7 @@ def run(args: argparse.Namespace) -> int:
     for name in ("report.html", "report.tex", "report.pdf"):
         if name in files:
             print(f"wrote {out / name}")
+    badges = sorted(name for name in files if name.startswith("badge-"))
+    if badges:
+        print(f"wrote {len(badges)} badge{'s' if len(badges) != 1 else ''}: " + ", ".join(str(out / b) for b in badges))
     return exit_code(args, 0)

@@ -149,11 +149,20 @@ _TEX_UNICODE = {
 
 
 def tex_escape(text: object) -> str:
-    """Escape plain text for LaTeX text mode (every special character, and non-ASCII)."""
+    r"""Escape plain text for LaTeX text mode (every special character, control characters and
+    non-ASCII).
+
+    >>> tex_escape("50% of S_D\x00")
+    '50\\% of S\\_D?'
+    """
     out = []
     for ch in str(text):
         if ch in _TEX_SPECIAL:
             out.append(_TEX_SPECIAL[ch])
+        elif ch in "\t\n":
+            out.append(" ")
+        elif ord(ch) < 32 or ord(ch) == 127:
+            out.append("?")                    # pdflatex stops at a control character ("invalid character")
         elif ord(ch) < 128:
             out.append(ch)
         else:

@@ -13,9 +13,13 @@ from typing import Any
 from dqverify.errors import InputError
 from dqverify.schemas import RESULTS_SCHEMA, VERDICT_MEANING, VERDICTS
 
+from .badges import badge_counts
+from .deps import dependencies, paper_graph
+from .provenance import check_source, describe_source, remote_of, revision_of
+
 __all__ = [
     "RESULTS_SCHEMA", "VERDICTS", "PAPER_TITLES", "ResultsError", "validate_results",
-    "build_view", "pretty_lines", "format_dq",
+    "build_view", "pretty_lines", "format_dq", "paper_keys",
 ]
 
 PAPER_ORDER = ("axyb", "dqsys", "sdqo")
@@ -77,6 +81,12 @@ def validate_results(document: Any, where: str = "results") -> None:
 
 
 _PAPER_KEY = re.compile(r"[A-Za-z0-9_-]{1,40}")
+
+
+def paper_keys(document: dict) -> list[str]:
+    """The papers of a valid results document, in report order (the built-in ones first)."""
+    present = {_paper_of(c) for c in document["claims"]}
+    return [p for p in PAPER_ORDER if p in present] + sorted(present - set(PAPER_ORDER))
 
 
 def _paper_title(document: dict, key: str) -> str:
@@ -270,7 +280,39 @@ def _scope_parts(scope: str) -> list[str]:
     return parts or [""]
 
 
-def _check_view(check: dict) -> dict:
+SEVERITIES = ("substantive", "presentational")
+
+
+def _short(value: Any) -> str:
+    """A one-line text field of a results file, as text (``""`` when absent), cut at ``MAX_TEXT``."""
+    if not isinstance(value, str):
+        return ""
+    text = " ".join(value.split())
+    return text if len(text) <= MAX_TEXT else text[:MAX_TEXT] + "..."
+
+
+def _severity(claim: dict) -> str | None:
+    """``substantive`` or ``presentational`` as the claim states it; anything else is not classified."""
+    value = claim.get("severity")
+    return value if value in SEVERITIES else None
+
+
+def _severity_rows(papers: list[str], claims: list[dict]) -> dict:
+    """Per paper, the REFUTED claims by severity (computed from the claims, so results files
+    without ``summary.severity`` count too: every REFUTED claim is then unclassified)."""
+    rows = []
+    for paper in papers:
+        row = {"paper": paper, "refuted": 0, "substantive": 0, "presentational": 0, "unclassified": 0}
+        for claim in claims:
+            if _paper_of(claim) == paper and claim["verdict"] == "REFUTED" and not claim.get("mutant_of"):
+                row["refuted"] += 1
+                row[_severity(claim) or "unclassified"] += 1
+        rows.append(row)
+    total = {k: sum(r[k] for r in rows) for k in ("refuted", "substantive", "presentational", "unclassified")}
+    return {"rows": rows, "total": total}
+
+
+def _check_view(check: dict, environment: dict | None = None) -> dict:
     evidence = check.get("evidence") or {}
     counts = evidence.get("counts") if isinstance(evidence.get("counts"), dict) else {}
     scope = str(check.get("scope", ""))
@@ -296,6 +338,7 @@ def _check_view(check: dict) -> dict:
         "counts": [{"key": str(k), "value": v} for k, v in counts.items()],
         "facts": facts[:10],
         "has_counterexample": bool(check.get("counterexample")),
+        "origin": check_source(check, environment or {}),
     }
 
 
@@ -343,13 +386,18 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
     validate_results(document)
     claims = document["claims"]
     by_id = {c["id"]: c for c in claims}
-    papers = [p for p in PAPER_ORDER if any(_paper_of(c) == p for c in claims)]
-    papers += sorted({_paper_of(c) for c in claims} - set(papers))
+    papers = paper_keys(document)
+
+    environment = document.get("environment") if isinstance(document.get("environment"), dict) else {}
+    deps = dependencies(claims)
+
+    def ref(cid: str) -> dict:
+        return {"id": cid, "verdict": by_id[cid]["verdict"] if cid in by_id else "not run", "linked": cid in by_id}
 
     views = {}
     for claim in claims:
         uses = [{"id": u, "verdict": (claim.get("uses_status") or {}).get(u, by_id.get(u, {}).get("verdict", "not run")),
-                 "linked": u in by_id} for u in claim.get("uses", [])]
+                 "linked": u in by_id} for u in deps[claim["id"]]["uses"]]
         parts = [{"id": p, "verdict": by_id[p]["verdict"] if p in by_id else "not run", "linked": p in by_id}
                  for p in claim.get("parts", [])]
         views[claim["id"]] = {
@@ -371,7 +419,14 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
             "uses": uses,
             "parts": parts,
             "rests_on_unverified": list(claim.get("rests_on_unverified") or []),
-            "checks": [_check_view(e) for e in claim["evidence"]],
+            "checks": [_check_view(e, environment) for e in claim["evidence"]],
+            "used_by": [ref(u) for u in deps[claim["id"]]["used_by"]],
+            "impact": [dict(ref(i["id"]), via=i["via"]) for i in deps[claim["id"]]["impact"]],
+            "rests_on_refuted": [dict(ref(r["id"]), via=r["via"]) for r in deps[claim["id"]]["rests_on_refuted"]],
+            "source": describe_source(claim.get("source")),
+            "source_quote": _short(claim["source"].get("quote")) if isinstance(claim.get("source"), dict) else "",
+            "severity": _severity(claim) if claim["verdict"] == "REFUTED" else None,
+            "severity_reason": _short(claim.get("severity_reason")) if claim["verdict"] == "REFUTED" else "",
             "refuted": claim["verdict"] == "REFUTED",
             "seconds": (document.get("timing") or {}).get("claims", {}).get(claim["id"]),
             "mutants": None,                 # "k/n killed", set by _mutation_view when the run had mutants
@@ -405,12 +460,12 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
     tables = [t for t in (_table_view(by_id[cid], key, caption) for cid, key, caption in EXAMPLE_TABLES
                           if cid in by_id) if t]
 
-    environment = document.get("environment") or {}
     stamp = [
         ("generated", document.get("generated", "unknown")),
         ("seed", document.get("seed", "unknown")),
         ("quick", "yes" if document.get("quick") else "no"),
         ("git revision", environment.get("git_revision", "unknown")),
+        ("git remote", remote_of(environment) or "none recorded"),
         ("dqverify", environment.get("dqverify", "unknown")),
         ("python", environment.get("python", "unknown")),
         ("platform", environment.get("platform", "unknown")),
@@ -424,15 +479,21 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
         stamp.append(("check time", f"{total_seconds:.1f} s"))
 
     unexpected = [c["id"] for c in claims if not views[c["id"]]["as_expected"]]
+    revision, dirty = revision_of(environment)
+    graphs = {p: paper_graph(p, claims, deps) for p in papers}
+    badges = {p: badge_counts([views[c["id"]] for c in claims if _paper_of(c) == p]) for p in papers}
     mutation = _mutation_view(document.get("mutation"), views)
     return {
         "schema": document["schema"],
         "verdicts": VERDICTS,
         "verdict_meaning": VERDICT_MEANING,
         "papers": [{"key": p, "title": _paper_title(document, p), "short": PAPER_SHORT.get(p, p),
-                    "claims": [views[c["id"]] for c in claims if _paper_of(c) == p]} for p in papers],
+                    "claims": [views[c["id"]] for c in claims if _paper_of(c) == p],
+                    "graph": graphs[p], "badge": badges[p]} for p in papers],
         "counts": counts,
         "totals": totals,
+        "severity": _severity_rows(papers, claims),
+        "sources": {"revision": revision, "dirty": dirty, "remote": remote_of(environment)},
         "n_claims": len(claims),
         "findings": findings,
         "tables": tables,

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import io
 
-__all__ = ["figures", "VERDICT_COLORS", "verdict_counts_png", "example_bound_png", "handeye_png"]
+__all__ = ["figures", "VERDICT_COLORS", "verdict_counts_png", "example_bound_png", "handeye_png", "dependency_png"]
 
 VERDICT_COLORS = {
     "PROVED": "#1b7a3d", "CONFIRMED": "#6fbf73", "REFUTED": "#c62828",
@@ -130,8 +130,48 @@ def handeye_png(bench: dict) -> bytes | None:
     return _png(fig)
 
 
-def figures(view: dict, bench: dict | None = None) -> list[dict]:
-    """The report's figures as PNG bytes; ``bench`` is the parsed ``bench/handeye-results.json``, if any."""
+def dependency_png(graph: dict, paper: str) -> bytes:
+    """(c) The dependency graph of one paper (the layout of :func:`dqverify.reports.deps.paper_graph`):
+    a box per claim in its verdict's colour, an arrow from each claim to the claims that use it, red
+    where a REFUTED claim's impact flows; claims outside the paper or the run are dashed.  Labels
+    are drawn as plain text (no mathtext: ids come from results files)."""
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    from .deps import TEXT_ON
+
+    plt = _pyplot()
+    width, height = graph["width"], graph["height"]
+    scale = 1 / 72                                    # layout px -> inches, 11 px labels as 7.5 pt
+    fig = plt.figure(figsize=(max(width * scale, 2.0), max(height * scale, 0.6)))
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, width)
+    ax.set_ylim(height, 0)
+    ax.axis("off")
+    nodes = {n["id"]: n for n in graph["nodes"]}
+    for edge in graph["edges"]:
+        a, b = nodes[edge["from"]], nodes[edge["to"]]
+        color = "#c62828" if edge["impact"] else "#8c959f"
+        start, end = (a["x"] + a["w"], a["y"] + a["h"] / 2), (b["x"], b["y"] + b["h"] / 2)
+        if end[0] <= start[0]:
+            end = (b["x"] + b["w"], end[1])
+        ax.add_patch(FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=7, color=color,
+                                     linewidth=1.3 if edge["impact"] else 0.8, shrinkA=0, shrinkB=1,
+                                     connectionstyle="arc3,rad=0"))
+    for n in graph["nodes"]:
+        fill = VERDICT_COLORS.get(n["verdict"], "#ffffff") if n["in_run"] else "#ffffff"
+        ax.add_patch(FancyBboxPatch((n["x"], n["y"]), n["w"], n["h"], boxstyle="round,pad=0,rounding_size=3",
+                                    facecolor=fill, edgecolor="#57606a", linewidth=0.6,
+                                    linestyle="-" if n["own"] and n["in_run"] else "--"))
+        ink = TEXT_ON.get(n["verdict"], "#111111") if n["in_run"] else "#5b6470"
+        ax.text(n["x"] + n["w"] / 2, n["y"] + n["h"] / 2, n["label"], ha="center", va="center", fontsize=7.5,
+                family="DejaVu Sans Mono", color=ink, parse_math=False)
+    return _png(fig)
+
+
+def figures(view: dict, bench: dict | None = None, *, dependencies: bool = True) -> list[dict]:
+    """The report's figures as PNG bytes; ``bench`` is the parsed ``bench/handeye-results.json``, if any.
+    ``dependencies``: also one dependency graph per paper that has one (the LaTeX report's; the HTML
+    report draws them as inline SVG)."""
     out = [{"name": "verdicts", "title": "Verdict counts per paper",
             "caption": "Number of claims of each verdict, per paper.", "png": verdict_counts_png(view)}]
     for table in view["tables"]:
@@ -143,6 +183,15 @@ def figures(view: dict, bench: dict | None = None) -> list[dict]:
                                "exact solution under the input rounding plus 0.005 for the output rounding "
                                "(line). Red bars lie outside the bound.",
                     "png": example_bound_png(table)})
+    for paper in view["papers"] if dependencies else ():
+        graph = paper.get("graph")
+        if graph and "nodes" in graph:
+            out.append({"name": f"deps-{paper['key']}", "paper": paper["key"],
+                        "title": f"Dependencies among the claims of paper {paper['key']}",
+                        "caption": "An arrow from a claim to each claim that uses it; boxes in the colour of "
+                                   "their verdict, red arrows where a refuted claim's impact flows, dashed boxes "
+                                   "for claims of other papers or not in this run.",
+                        "png": dependency_png(graph, paper["key"])})
     if isinstance(bench, dict):
         try:
             png = handeye_png(bench)

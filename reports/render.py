@@ -19,16 +19,18 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
-from urllib.parse import quote
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined, select_autoescape
 from markupsafe import Markup
 
+from .badges import badge_name, badge_svg
+from .deps import fragment, graph_svg
 from .mathml import statement_html, statement_tex, tex_escape
 from .model import build_view, pretty_lines
 from .plots import VERDICT_COLORS, figures
 
-__all__ = ["render_html", "render_tex", "compile_pdf", "render_report", "PdfError", "FORMATS", "FIGURE_DIR"]
+__all__ = ["render_html", "render_tex", "compile_pdf", "render_report", "render_badges", "PdfError", "FORMATS",
+           "FIGURE_DIR"]
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 FORMATS = ("html", "tex", "pdf")
@@ -41,9 +43,7 @@ class PdfError(RuntimeError):
 
 # --- HTML ----------------------------------------------------------------------------------------
 
-def _fragment(claim_id: str) -> str:
-    """The URL fragment that targets the element whose id is ``claim_id``."""
-    return "#" + quote(claim_id, safe=":/().,=-_~!*'+;@")
+_fragment = fragment          # the URL fragment of a claim id (one definition, in .deps)
 
 
 def _html_env() -> Environment:
@@ -52,6 +52,7 @@ def _html_env() -> Environment:
     env.filters["fragment"] = _fragment
     env.filters["pretty"] = lambda value: pretty_lines(value, eps="\u03b5")
     env.filters["slug"] = lambda s: re.sub(r"[^A-Za-z0-9]+", "-", str(s)).strip("-").lower()
+    env.filters["graph_svg"] = lambda paper: Markup(graph_svg(paper["graph"], paper["key"]))
     return env
 
 
@@ -132,7 +133,16 @@ def _tex_env() -> Environment:
     env.filters["pretty"] = lambda value: pretty_lines(value, eps="eps")
     env.filters["raw"] = lambda s: Markup(s)
     env.filters["e"] = lambda s: Markup(tex_escape(s))
+    env.filters["hrefurl"] = _tex_url
     return env
+
+
+def _tex_url(url: str) -> Markup:
+    r"""A URL for ``\href``: only the characters :func:`reports.provenance.pinned_url` produces,
+    with ``%`` and ``#`` escaped for TeX; anything else becomes an empty target."""
+    if not re.fullmatch(r"https://[A-Za-z0-9._~/%#:-]+", url):
+        return Markup("")
+    return Markup(url.replace("%", r"\%").replace("#", r"\#"))
 
 
 def render_tex(document: dict, *, figure_dir: str = FIGURE_DIR, figs: list | None = None,
@@ -194,10 +204,11 @@ def compile_pdf(tex: str, figs: list[dict], *, figure_dir: str = FIGURE_DIR, tim
 
 def render_report(document: dict, formats=FORMATS, *, bench: dict | None = None) -> dict[str, bytes]:
     """The report files of ``document`` as ``{relative name: bytes}``: ``report.{html,tex,pdf}``
-    (those in ``formats``) and, with the .tex, its figures under ``figures/``.  Nothing is written
+    (those in ``formats``), with the .tex its figures under ``figures/``, and always one status
+    badge per paper, ``badge-<paper>.svg``.  Nothing is written
     here: the PDF is compiled in a private temporary directory, and the caller writes the files."""
     view = build_view(document)
-    figs = figures(view, bench)
+    figs = figures(view, bench, dependencies="tex" in formats or "pdf" in formats)
     files: dict[str, bytes] = {}
     if "html" in formats:
         files["report.html"] = render_html(document, figs=figs).encode("utf-8")
@@ -209,4 +220,12 @@ def render_report(document: dict, formats=FORMATS, *, bench: dict | None = None)
             files["report.tex"] = tex.encode("utf-8")
             for fig in figs:
                 files[f"{FIGURE_DIR}/{fig['name']}.png"] = fig["png"]
+    files.update(render_badges(view))
     return files
+
+
+def render_badges(view: dict) -> dict[str, bytes]:
+    """One status badge per paper, ``{"badge-<paper>.svg": bytes}`` (:mod:`dqverify.reports.badges`)."""
+    return {badge_name(paper["key"]): badge_svg(paper["key"], **{k: paper["badge"][k] for k in
+                                                                 ("decided", "total", "refuted", "unexpected")})
+            for paper in view["papers"]}

@@ -124,7 +124,8 @@ def test_report_verdict_order_is_the_model_order():
 
 def test_outputs_written_atomically(built):
     names = sorted(p.relative_to(built["dir"]).as_posix() for p in built["dir"].rglob("*") if p.is_file())
-    assert {"report.html", "report.tex", "report.pdf", "figures/verdicts.png", "figures/ex4-2-bound.png"} <= set(names)
+    assert {"report.html", "report.tex", "report.pdf", "figures/verdicts.png", "figures/ex4-2-bound.png",
+            "figures/deps-axyb.png", "badge-axyb.svg", "badge-dqsys.svg", "badge-sdqo.svg"} <= set(names)
     assert not [n for n in names if n.endswith(".tmp") or "/." in "/" + n], names
     tex = built["tex"].read_text(encoding="utf-8")
     for fig in ("figures/verdicts.png", "figures/ex4-2-bound.png"):
@@ -135,12 +136,20 @@ def test_html_is_one_offline_file(built):
     import re
 
     html = built["html"].read_text(encoding="utf-8")
-    urls = re.findall(r"""(?:src|href)\s*=\s*["']([^"']*)["']""", html, re.I)
+    # the one kind of URL allowed out of the file: a link (never loaded) to a check's source at the
+    # run's revision, when the run knew its remote (a clone of a hosted repository)
+    remote = built["document"]["environment"].get("git_remote")
+    pinned = re.compile(r'<a class="source" href="%s/[^"]+"' % re.escape(remote)) if remote else None
+    loaded = pinned.sub("<a", html) if pinned else html
+    urls = re.findall(r"""(?:src|href)\s*=\s*["']([^"']*)["']""", loaded, re.I)
     assert urls and all(u.startswith(("#", "data:")) for u in urls), [u for u in urls if not u.startswith(("#", "data:"))]
-    assert "http://" not in html.replace("http://www.w3.org/1998/Math/MathML", "")
-    assert "https://" not in html and "@import" not in html and "url(" not in html
+    assert "http://" not in loaded.replace("http://www.w3.org/1998/Math/MathML", "")
+    assert "https://" not in loaded.replace(f"git remote</td><td class=\"mono\">{remote}<", "") \
+        and "@import" not in html and "url(" not in html
     assert html.count("data:image/png;base64,") >= 3        # verdicts, ex4.2 and ex4.4
-    assert "<math" in html and "\\mathbb" not in html.split("<body>", 1)[1].split("<script>")[0]
+    body = html.split("<body>", 1)[1].split("<script>")[0]
+    # statements are MathML; the OCR quotes that locate a statement in the paper's text stay verbatim
+    assert "<math" in html and "\\mathbb" not in re.sub(r'<code class="quote">.*?</code>', "", body)
     # hostile text is escaped, not interpreted
     assert "<b>not bold</b>" not in html and "&lt;b&gt;not bold&lt;/b&gt;" in html
 
@@ -313,3 +322,36 @@ def test_pretty_printing_truncates():
     assert by_key["M"][0] == "7 x 6 dual quaternion matrix:" and "2 more" in by_key["M"][1]
     assert any("3 more rows" in line for line in by_key["M"])
     assert by_key["q"] == ["~1.76367e+28"] and by_key["seed"] == ["14997976007047067449"]
+
+
+def test_source_links_and_dependencies_of_a_real_run(built):
+    """Each check's ``module:function`` resolves to a file and line that define that function (read
+    from the source files here, independently of the report); the refuted axyb:thm3.5 lists the
+    synthesized claims that use it as its impact; each paper's graph is well-formed SVG."""
+    import re
+    import xml.etree.ElementTree as ET
+
+    from dqverify.reports.provenance import check_source
+
+    root = Path(__file__).resolve().parent.parent
+    html = built["html"].read_text(encoding="utf-8")
+    environment = built["document"]["environment"]
+    resolved = 0
+    for claim in built["document"]["claims"]:
+        for check in claim["evidence"]:
+            source = check_source(check, environment)
+            if source is None or source["line"] is None:
+                continue
+            name = source["function"].rsplit(".", 1)[-1].rsplit(":", 1)[-1]
+            line = (root / source["path"]).read_text(encoding="utf-8").splitlines()[source["line"] - 1]
+            assert (f"def {name}(" in line) if name != "<lambda>" else ("lambda" in line), (source, line)
+            assert source["text"].replace("&", "&amp;") in html
+            resolved += 1
+    assert resolved >= 10
+    finding = html.split('id="finding:axyb:thm3.5"')[1].split('class="finding"')[0]
+    users = [c["id"] for c in built["document"]["claims"] if "axyb:thm3.5" in (c.get("uses") or [])]
+    assert users and all(f"<code>{u}</code>" in finding for u in users)
+    svgs = re.findall(r'<svg class="deps".*?</svg>', html, re.S)
+    assert len(svgs) == 3
+    for svg in svgs:
+        assert ET.fromstring(svg).find("title") is not None
