@@ -35,10 +35,11 @@ report: $(STAMP) system-deps
 test: $(STAMP) system-deps
 	DQVERIFY_REQUIRE_OCTAVE=1 $(BIN)/python -m pytest -p no:cacheprovider
 
-## make bench: time the AX - YB = C and AX = B, XC = D solvers against their targets (bench/results.json, bench/axyb.png, bench/dqsys-results.json; see bench/README.md)
+## make bench: time the AX - YB = C and AX = B, XC = D solvers and the mixed-precision refinement against their targets (bench/results.json, bench/axyb.png, bench/dqsys-results.json, bench/precision-results.json; see bench/README.md)
 bench: $(STAMP)
 	$(BIN)/python bench/axyb.py
 	$(BIN)/python bench/dqsys.py
+	$(BIN)/python bench/axyb_precision.py
 
 ## make bench-handeye: compare the hand-eye solvers with OpenCV (bench/handeye-results.json, bench/handeye.png)
 bench-handeye: $(STAMP)

@@ -413,12 +413,27 @@ class QMatrix(_Hyper):
 
     @classmethod
     def from_complex_adjoint(cls, chi: np.ndarray, tier: Tier) -> "QMatrix":
-        """Read ``A`` back from the top block row of its complex adjoint."""
+        """Read ``A`` back from its complex adjoint ``[[A1, A2], [-conj(A2), conj(A1)]]``.
+
+        Every block is held twice; both copies are averaged: ``A1 = (top-left + conj(bottom-right)) / 2``,
+        ``A2 = (top-right - conj(bottom-left)) / 2``.  For a matrix that *is* an adjoint the two copies
+        are equal and the average is exact (halving a float is exact).  For a matrix that is one only
+        up to rounding, such as ``chi(A)^+`` from an SVD, this is the orthogonal projection onto the
+        adjoints (the nearest one in the Frobenius norm, a ``*``-homomorphism image): reading the top
+        block row alone keeps the rounding asymmetry, and the Penrose condition ``(AX)^H = AX``
+        degraded like ``cond^2 eps`` (issue #15).
+        """
         rows, cols = chi.shape
         m, n = rows // 2, cols // 2
-        z1, z2 = chi[:m, :n], chi[:m, n:]
         if tier.native:
+            z1 = (chi[:m, :n] + np.conj(chi[m:, n:])) * 0.5
+            z2 = (chi[:m, n:] - np.conj(chi[m:, :n])) * 0.5
             return cls(np.stack([z1.real, z1.imag, z2.real, z2.imag]), tier)
+        conj = np.vectorize(lambda z: z.conjugate(), otypes=[object])
+        half = tier.scalar(Fraction(1, 2))
+        with tier.context():
+            z1 = (chi[:m, :n] + conj(chi[m:, n:])) * half
+            z2 = (chi[:m, n:] - conj(chi[m:, :n])) * half
         real = np.vectorize(lambda z: z.real, otypes=[object])
         imag = np.vectorize(lambda z: z.imag, otypes=[object])
         return cls(np.stack([real(z1), imag(z1), real(z2), imag(z2)]), tier)
