@@ -2,8 +2,10 @@
 
 The manifest (``dqverify.manifest/1``, JSON Schema in ``docs/claims-manifest.schema.json``) lists
 every paper (key, title, where it was loaded from) and every claim: its statement, expected
-verdict, ``uses`` and ``parts``, where it is printed (``source``: page, equation, line span), its
-``severity`` and the ``module:function`` of each check, derived from the check's run function.
+verdict, ``uses`` and ``parts``, where it is printed (``source``: file, page, equation, line span
+and a verbatim quote), its ``severity`` with the one-line ``severity_reason``, and the
+``module:function`` of each check, derived from the check's run function (``file`` and ``line``
+locate it).
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ def _claim_entry(claim) -> dict:
         "pending": claim.pending,
         "source": claim.source.as_json() if claim.source is not None else None,
         "severity": claim.severity or None,
+        "severity_reason": claim.severity_reason or None,
         "checks": [{"name": c.name, "method": c.method, "role": c.role, **check_origin(c)} for c in claim.checks],
         "mutants": [m.name for m in claim.mutants],
     }

@@ -168,6 +168,7 @@ def hermitian_coordinates(X: DQMatrix) -> np.ndarray:
 
 
 def hermitian_from_coordinates(coords: np.ndarray, n: int, tier: Tier) -> DQMatrix:
+    """The n x n Hermitian DQ matrix with GH coordinates ``coords`` (the inverse of :func:`hermitian_coordinates`)."""
     data = tier.zeros((8, n, n))
     with tier.context():
         for value, (c, u, v) in zip(np.asarray(coords).ravel(), _hermitian_coordinate_list(n)):

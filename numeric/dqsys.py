@@ -22,7 +22,7 @@ from .qlinalg import quaternion_pinv, quaternion_rank
 from .tiers import EXACT
 
 __all__ = [
-    "pinv", "L", "R", "lemma23", "theorem24", "Theorem32", "theorem32", "corollary33", "corollary34",
+    "pinv", "rank", "L", "R", "lemma23", "theorem24", "Theorem32", "theorem32", "corollary33", "corollary34",
     "corollary35", "system_matrix", "linear_map_matrix", "real_solution_set_dimension", "image_dimension",
     "quaternion_map_matrix", "stacked", "numerical_evaluation", "corollary33_terms", "corollary34_terms",
     "corollary35_terms",
@@ -72,6 +72,7 @@ def _cutoff(A: QMatrix, evaluation: _Evaluation) -> Any:
 
 
 def pinv(A: QMatrix) -> QMatrix:
+    """``A^+``, the quaternion Moore-Penrose inverse; inside :func:`numerical_evaluation`, with its cutoff."""
     evaluation = _EVALUATION.get()
     if evaluation is None or not A.tier.floating:
         return quaternion_pinv(A)
@@ -94,6 +95,7 @@ def R(A: QMatrix) -> QMatrix:
 
 
 def rank(A: QMatrix) -> int:
+    """``r(A)``, the quaternion rank; inside :func:`numerical_evaluation`, with its cutoff."""
     evaluation = _EVALUATION.get()
     if evaluation is None or not A.tier.floating or 0 in A.shape:
         return quaternion_rank(A)
@@ -168,6 +170,7 @@ class TwoEquationSystem:
 
 
 def lemma23(A2, B2, C2, A3, B3, C3) -> TwoEquationSystem:
+    """Lemma 2.3 for A2 Y B2 = C2, A3 Y B3 = C3 (2.3): its solvability conditions and general solution."""
     return TwoEquationSystem(A2, B2, C2, A3, B3, C3)
 
 
@@ -202,6 +205,7 @@ class CoupledSystem:
 
 
 def theorem24(A, A1, B, C, C1, D) -> CoupledSystem:
+    """Theorem 2.4 for the system (2.4): the conditions (2.5) and the general solution."""
     return CoupledSystem(A, A1, B, C, C1, D)
 
 
@@ -305,6 +309,7 @@ class Theorem32:
 
 
 def theorem32(A, B, C, D) -> Theorem32:
+    """Theorem 3.2 for (AX, XC) = (B, D): the conditions (3.1)-(3.7) and the solution (3.8)-(3.10)."""
     return Theorem32(A, B, C, D)
 
 
@@ -483,4 +488,5 @@ def quaternion_map_matrix(shapes: list[tuple[int, int]], apply: Callable[..., li
 
 
 def stacked(outputs: list[QMatrix]) -> np.ndarray:
+    """The real columns of ``outputs``, stacked into one column."""
     return np.vstack([out.real_column().reshape(-1, 1) for out in outputs])

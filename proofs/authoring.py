@@ -19,12 +19,17 @@ The parts, by what they are for:
 
 ================================  ==============================================================
 claims                            :class:`Claim`, :class:`Verdict`, :class:`Mutant`, :class:`Source`,
-                                  :data:`SEVERITIES`, :class:`Paper`
+                                  :data:`SEVERITIES`, :func:`with_provenance`, :class:`Paper`
 checks                            :class:`Check`, :class:`CheckResult`, :class:`CheckContext`,
                                   :func:`exact_sampled`, :func:`symbolic_identity`,
                                   :func:`sampled_check`, :func:`symbolic_identity_check`,
                                   :class:`SymbolicCase`, :func:`size_grid`, :class:`Tally`,
-                                  :func:`reduction_check`, :func:`grid_only`
+                                  :func:`reduction_check`, :func:`grid_only`, :func:`fraction_rows`
+printed numbers (certified LP)    :class:`LinearProblem`, :class:`FeasiblePoint`,
+                                  :class:`FarkasCertificate`, :class:`UpperBound`,
+                                  :func:`decide_feasibility`, :func:`certified_upper_bound`,
+                                  :func:`certified_lower_bound`
+finite models                     :class:`FiniteSDQO`, :func:`random_sdqo_model`
 brute force (exact, RREF over Q)  :func:`linear_map_matrix`, :func:`brute_force_solutions`,
                                   :func:`is_consistent`, :func:`solution_set`,
                                   :func:`min_weighted_norm_solution`, :func:`axyb_ground_truth`,
@@ -44,6 +49,15 @@ matrices and tiers                :class:`QMatrix`, :class:`DQMatrix`, :class:`S
                                   :func:`tier_by_name`, :func:`to_fraction`
 running                           :func:`check_paper`, :class:`Registry`
 ================================  ==============================================================
+
+What a paper may import from dqverify (``tests/test_provenance.py`` checks the built-in papers):
+the names of this ``__all__``; the names of ``dqverify.__all__``; and, from the public algebra
+packages ``dqverify.numeric`` and ``dqverify.symbolic`` and from ``dqverify.conventions``, a
+module (no part of its name starting with ``_``) and the documented names of that module's
+``__all__``.  Nothing else: the rest of ``dqverify.proofs`` (the registry, the runner, the
+modules these names come from), ``dqverify.reports`` and ``dqverify.cli`` are private.  The
+built-in papers live below the package face ``dqverify``, so they import this module by its
+defining name, ``dqverify.proofs.authoring``; it is the same module as ``dqverify.authoring``.
 
 A tiny paper, written and checked here (the doctest ``make test`` runs).  One claim is true and
 one is false; the false one is REFUTED with a counterexample that replays from its seed:
@@ -112,7 +126,13 @@ from .bruteforce import (
     random_low_rank,
     solution_set,
 )
-from .checks import SymbolicCase, Tally, sampled_check, size_grid, symbolic_identity_check
+from .checks import SymbolicCase, Tally, fraction_rows, sampled_check, size_grid, symbolic_identity_check
+from .feasibility import FarkasCertificate, FeasiblePoint, LinearProblem, UpperBound
+from .feasibility import decide as _decide
+from .feasibility import lower_bound as _lower_bound
+from .feasibility import upper_bound as _upper_bound
+from .finite_models import FiniteSDQO
+from .finite_models import random_model as _random_model
 from .model import (
     METHODS,
     MUTATION_KINDS,
@@ -126,17 +146,20 @@ from .model import (
     Source,
     Verdict,
 )
-from .papers.dqsys.instances import directed, eta_hermitian, eta_hermitian_low_rank, failing, low_rank_dq, low_rank_q
 from .reduction_checks import grid_only, reduction_check
-from .registry import Paper, Registry
 
 __all__ = [
     # claims
-    "Claim", "Verdict", "Mutant", "MUTATION_KINDS", "Source", "SEVERITIES", "Paper",
+    "Claim", "Verdict", "Mutant", "MUTATION_KINDS", "Source", "SEVERITIES", "with_provenance", "Paper",
     # checks
     "Check", "CheckResult", "CheckContext", "OUTCOMES", "METHODS", "exact_sampled", "symbolic_identity",
     "sampled_check", "symbolic_identity_check", "SymbolicCase", "size_grid", "Tally",
-    "reduction_check", "grid_only",
+    "reduction_check", "grid_only", "fraction_rows",
+    # printed numbers: linear feasibility with exact certificates
+    "LinearProblem", "FeasiblePoint", "FarkasCertificate", "UpperBound", "decide_feasibility",
+    "certified_upper_bound", "certified_lower_bound",
+    # finite models
+    "FiniteSDQO", "random_sdqo_model",
     # brute force
     "linear_map_matrix", "brute_force_solutions", "is_consistent", "SolutionSet", "solution_set",
     "min_weighted_norm_solution", "axyb_ground_truth", "hermitian_ground_truth",
@@ -153,6 +176,49 @@ __all__ = [
     # running
     "check_paper", "Registry",
 ]
+
+
+def __getattr__(name: str):
+    # Paper and Registry come from the registry, which imports the built-in papers, which import
+    # this module: loaded on first use, so that either side may be imported first.
+    if name in ("Paper", "Registry"):
+        from . import registry
+
+        return getattr(registry, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+# --- provenance ---------------------------------------------------------------------------------
+
+def with_provenance(claims: Sequence[Claim], sources: dict[str, Source],
+                    severities: dict[str, tuple[str, str]] | None = None) -> list[Claim]:
+    """``claims`` with ``source`` from ``sources`` and ``(severity, reason)`` from ``severities``, by claim id.
+
+    Keeping a paper's provenance in two tables beside its claims keeps it reviewable in one place.
+    Every claim must have a source, and every key of either table must name one of the claims
+    (a typo in an id is an error, not a silently missing source).
+
+    >>> c = Claim("tiny:lem2", "t", "AB = BA", Verdict.REFUTED)
+    >>> [d] = with_provenance([c], {"tiny:lem2": Source(page=3, equation="(2.1)")},
+    ...                       {"tiny:lem2": ("substantive", "false for 2 x 2 matrices")})
+    >>> d.source.describe(), d.severity, d.severity_reason
+    ('p. 3, eq. (2.1)', 'substantive', 'false for 2 x 2 matrices')
+    """
+    import dataclasses
+
+    severities = severities or {}
+    ids = [c.id for c in claims]
+    stray = sorted((set(sources) | set(severities)) - set(ids))
+    if stray:
+        raise ValueError(f"provenance for claims that do not exist: {', '.join(stray)}")
+    missing = [i for i in ids if i not in sources]
+    if missing:
+        raise ValueError(f"claims without a source: {', '.join(missing)}")
+    out = []
+    for claim in claims:
+        severity, reason = severities.get(claim.id, (claim.severity, claim.severity_reason))
+        out.append(dataclasses.replace(claim, source=sources[claim.id], severity=severity, severity_reason=reason))
+    return out
 
 
 # --- check builders ----------------------------------------------------------------------------
@@ -296,6 +362,60 @@ def random_rational_dq(rng: np.random.Generator, m: int, n: int, bound: int = 2,
     return DQMatrix(_rational(rng, (8, m, n), bound, denominator), EXACT)
 
 
+def low_rank_q(rng: np.random.Generator, m: int, n: int, rank: int, bound: int = 2) -> QMatrix:
+    """An integer quaternion matrix of rank at most ``rank`` (F G with F m x r, G r x n)."""
+    if rank <= 0:
+        return QMatrix.zeros(m, n)
+    if rank >= min(m, n):
+        return QMatrix.random_integer(m, n, rng, bound=bound)
+    return QMatrix.random_integer(m, rank, rng, bound=bound) @ QMatrix.random_integer(rank, n, rng, bound=bound)
+
+
+def low_rank_dq(rng: np.random.Generator, m: int, n: int, rank: int) -> DQMatrix:
+    """A DQ matrix whose standard part has rank at most ``rank`` (where theorems break); random dual part."""
+    return DQMatrix.from_parts(low_rank_q(rng, m, n, rank), QMatrix.random_integer(m, n, rng, bound=2))
+
+
+def eta_hermitian_low_rank(rng: np.random.Generator, n: int, eta: str) -> DQMatrix:
+    """``F F^{eta*}`` for a DQ matrix F of n x r: eta-Hermitian, standard part of rank <= r (r drawn in 0..n)."""
+    r = int(rng.integers(0, n + 1))
+    if r == 0:
+        return DQMatrix.zeros(n, n)
+    F = DQMatrix.random_integer(n, r, rng, bound=2)
+    return F @ F.eta_conjugate(eta)
+
+
+def eta_hermitian(rng: np.random.Generator, n: int, eta: str) -> DQMatrix:
+    """A random eta-Hermitian DQ matrix (Z + Z^{eta*})."""
+    Z = DQMatrix.random_integer(n, n, rng, bound=2)
+    return Z + Z.eta_conjugate(eta)
+
+
+def failing(conditions: dict[str, bool], names: dict[str, str]) -> list[str]:
+    """The slugs of ``names`` (slug -> condition name) whose condition is false, in order.
+
+    >>> failing({"(1) A = 0": True, "(2) B = 0": False}, {"a": "(1) A = 0", "b": "(2) B = 0"})
+    ['b']
+    """
+    return [slug for slug, name in names.items() if not conditions[name]]
+
+
+def directed(rng: np.random.Generator, build: Callable[[np.random.Generator], Any], accept: Callable[[Any], bool],
+             tries: int) -> Any:
+    """``build(rng)`` again until ``accept(instance)`` (at most ``tries`` draws; the last draw otherwise).
+
+    With :func:`failing`, this makes an instance where exactly one condition of a theorem fails:
+    ``directed(rng, build, lambda inst: failing(conditions(inst), NAMES) == ["c3lb3"], 64)``.
+    The instance is a function of the generator's state alone, so it replays from its seed.
+    """
+    instance = build(rng)
+    for _ in range(tries - 1):
+        if accept(instance):
+            return instance
+        instance = build(rng)
+    return instance
+
+
 def with_rank_q(rng: np.random.Generator, m: int, n: int, rank: int, bound: int = 2, tries: int = 32) -> QMatrix:
     """An integer quaternion matrix of quaternion rank exactly ``rank`` (``F G``, redrawn until it is).
 
@@ -309,6 +429,44 @@ def with_rank_q(rng: np.random.Generator, m: int, n: int, rank: int, bound: int 
         if quaternion_rank(A) == rank:
             return A
     raise ArithmeticError(f"no {m} x {n} matrix of rank {rank} in {tries} draws; raise bound")
+
+
+# --- printed numbers: linear feasibility with exact certificates -----------------------------------
+
+def decide_feasibility(problem: LinearProblem):
+    """Whether ``{z : A z <= b, lower <= z <= upper}`` is empty, with a certificate checked over Q.
+
+    The answer's ``status`` is ``feasible`` (a :class:`FeasiblePoint`), ``infeasible`` (a
+    :class:`FarkasCertificate`) or ``undecided``; HiGHS only proposes, and a float error can make
+    a question undecided, never wrongly decided.  This is how a printed example is held against its
+    printed numbers: one rounding of the printed inputs must explain every printed output.
+
+    >>> square = LinearProblem.from_rows([[1, 1]], [1], lower=[0, 0], upper=[1, 1])
+    >>> decide_feasibility(square).status
+    'feasible'
+    """
+    return _decide(problem)
+
+
+def certified_upper_bound(problem: LinearProblem, c: Sequence[Any]):
+    """A rigorous :class:`UpperBound` on ``max c^T z`` over the problem's polyhedron (weak duality, exact)."""
+    return _upper_bound(problem, c)
+
+
+def certified_lower_bound(problem: LinearProblem, c: Sequence[Any]):
+    """``(value, certificate)``: a rigorous lower bound on ``min c^T z`` over the polyhedron, or ``None``."""
+    return _lower_bound(problem, c)
+
+
+def random_sdqo_model(rng: np.random.Generator, size: int = 3, dual_size: int = 3,
+                      equality_only: bool = False) -> FiniteSDQO:
+    """A random finite model of a standard dual quaternion optimization problem (:class:`FiniteSDQO`).
+
+    ``size`` standard parts and ``dual_size`` dual parts; the standard part of every function
+    depends on the standard part of the variable only, and dual numbers compare in the total
+    (lexicographic) order.  ``equality_only`` leaves out the inequality constraints.
+    """
+    return _random_model(rng, size, dual_size, equality_only)
 
 
 # --- predicates -------------------------------------------------------------------------------------
@@ -355,7 +513,7 @@ def check_paper(paper: Any, claims: Sequence[str] = (), *, quick: bool = False, 
     the claims named, or of every claim of the paper.  A broken paper raises
     :class:`~dqverify.proofs.registry.PluginError` with the one line the command line prints.
     """
-    from .registry import PAPERS, _papers_of, validate_paper
+    from .registry import PAPERS, Registry, _papers_of, validate_paper
     from .runner import check
 
     papers = _papers_of(paper, f"object {getattr(paper, '__name__', type(paper).__name__)}")

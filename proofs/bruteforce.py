@@ -85,6 +85,7 @@ def random_low_rank(rng: np.random.Generator, m: int, n: int, rank: int | None =
 
 
 def random_hermitian(rng: np.random.Generator, n: int, bound: int = 2) -> DQMatrix:
+    """An integer n x n Hermitian DQ matrix, X + X^H for a random integer X."""
     X = DQMatrix.random_integer(n, n, rng, bound=bound)
     return X + X.H
 

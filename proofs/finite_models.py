@@ -20,6 +20,8 @@ __all__ = ["FiniteSDQO", "random_model"]
 
 @dataclass(frozen=True)
 class FiniteSDQO:
+    """A finite SDQO (15): standard parts ``xs``, dual parts ``xds``; each function is a table of its
+    standard part (of x only) and its dual part (of (x, x_d)), compared in the total order of dual numbers."""
     xs: tuple[int, ...]
     xds: tuple[int, ...]
     f: dict          # x -> int (standard part), standard because it ignores x_d

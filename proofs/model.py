@@ -186,6 +186,21 @@ SEVERITIES = ("substantive", "presentational")
 class Source:
     """Where a statement is printed: page, equation, and the line span in the paper's text file.
 
+    * ``file``: the paper's text file the line span refers to (for the built-in papers, the OCR'd
+      text in ``shared/papers/``, e.g. ``000_012be04306e63811.txt``);
+    * ``lines``: ``(first, last)``, 1-based and inclusive, the lines of ``file`` where the statement
+      is printed (a corrected claim points at the printed statement it corrects);
+    * ``equation``: the paper's own label, e.g. ``"Theorem 3.5, (5)-(7)"`` or ``"(9)"``;
+    * ``quote``: a short verbatim phrase (at most 80 characters) from the span, so that a lint can
+      tell the span still says what the claim is about, even if the text file is re-OCR'd;
+    * ``page``: the printed page, when the text marks it.  The OCR texts of the three built-in
+      papers carry no page markers (the only printed page number they kept is dqsys's "12", at
+      line 462), so their ``page`` is an *estimate* from the position of the span's first line:
+      ``1 + c // 2540``, with ``c`` the number of characters before that line and 2540 characters
+      a page (calibrated on that "12": 30490 characters precede it).  It may be a page or two off
+      for axyb and sdqo, whose layouts differ; the line span and the quote are exact.
+      ``tests/test_provenance.py`` recomputes every estimate from the text.
+
     >>> Source(page=7, equation="(3.2)", lines=(120, 131)).describe()
     'p. 7, eq. (3.2), lines 120-131'
     """
@@ -194,6 +209,7 @@ class Source:
     equation: str = ""
     lines: tuple[int, int] | None = None
     file: str = ""
+    quote: str = ""
 
     def __post_init__(self) -> None:
         if self.lines is not None:
@@ -202,6 +218,8 @@ class Source:
                     or lines[0] > lines[1]:
                 raise ValueError(f"lines must be (first, last), positive and in order; got {self.lines!r}")
             object.__setattr__(self, "lines", lines)
+        if len(self.quote) > 80 or "\n" in self.quote:
+            raise ValueError(f"a quote is one line of at most 80 characters; got {len(self.quote)}: {self.quote[:40]!r}...")
 
     def describe(self) -> str:
         parts = []
@@ -209,8 +227,8 @@ class Source:
             parts.append(self.file)
         if self.page not in (None, ""):
             parts.append(f"p. {self.page}")
-        if self.equation:
-            parts.append(f"eq. {self.equation}")
+        if self.equation:          # "(3.2)" is an equation; "Theorem 3.5, (5)-(7)" names itself
+            parts.append(f"eq. {self.equation}" if self.equation.startswith("(") else self.equation)
         if self.lines is not None:
             parts.append(f"lines {self.lines[0]}-{self.lines[1]}" if self.lines[0] != self.lines[1]
                          else f"line {self.lines[0]}")
@@ -218,7 +236,8 @@ class Source:
 
     def as_json(self) -> dict:
         return {"page": self.page, "equation": self.equation,
-                "lines": list(self.lines) if self.lines is not None else None, "file": self.file}
+                "lines": list(self.lines) if self.lines is not None else None, "file": self.file,
+                "quote": self.quote}
 
 
 _MACHINERY = ("dqverify.proofs.checks", "dqverify.proofs.reduction_checks", "functools")
@@ -295,10 +314,17 @@ class Claim:
     source: Source | None = None
     #: for a REFUTED claim: "substantive" or "presentational" (:data:`SEVERITIES`); "" when not given
     severity: str = ""
+    #: one line: why that severity (what the counterexample shows, and whether the corrected form
+    #: and the paper's conclusion survive)
+    severity_reason: str = ""
 
     def __post_init__(self) -> None:
         if self.severity and self.severity not in SEVERITIES:
             raise ValueError(f"{self.id}: severity must be one of {', '.join(SEVERITIES)}, not {self.severity!r}")
+        if self.severity_reason and not self.severity:
+            raise ValueError(f"{self.id}: a severity_reason needs a severity")
+        if "\n" in self.severity_reason:
+            raise ValueError(f"{self.id}: severity_reason is one line")
         if self.source is not None and not isinstance(self.source, Source):
             raise ValueError(f"{self.id}: source must be a Source")
 

@@ -416,6 +416,25 @@ def _git_revision() -> str:
     return "unknown"
 
 
+def _git_remote() -> str | None:
+    """``remote.origin.url`` as a browsable https URL (GitHub/GitLab-style hosts), without any
+    credentials; ``None`` when there is no remote or it is a local path.  No network is used."""
+    import re
+
+    try:
+        root = Path(__file__).resolve().parent.parent
+        out = subprocess.run(["git", "-C", str(root), "config", "--get", "remote.origin.url"],
+                             capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    url = out.stdout.strip() if out.returncode == 0 else ""
+    match = (re.fullmatch(r"(?:ssh|git|https?)://(?:[^@/]*@)?([A-Za-z0-9.-]+)(?::\d+)?/(.+?)(?:\.git)?/?", url)
+             or re.fullmatch(r"[A-Za-z0-9._-]+@([A-Za-z0-9.-]+):(?!/)(.+?)(?:\.git)?/?", url))
+    if not match or not re.fullmatch(r"[A-Za-z0-9._~/-]+", match.group(2)) or ".." in match.group(2):
+        return None
+    return f"https://{match.group(1).lower()}/{match.group(2)}"
+
+
 def environment() -> dict:
     from importlib.metadata import PackageNotFoundError, version
 
@@ -435,6 +454,7 @@ def environment() -> dict:
         "platform": platform.platform(),
         "packages": versions,
         "git_revision": _git_revision(),
+        "git_remote": _git_remote(),
     }
 
 
@@ -454,6 +474,7 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
             "evidence": jsonable(result.evidence),
             "counterexample": jsonable(result.counterexample),
             "origin": check_origin(check)["function"],
+            "origin_line": check_origin(check)["line"],      # the report links module:function to file:line
         })
     refuting = next((c for c in checks if c["counterexample"]), None)
     counterexample = refuting["counterexample"] if refuting else None
@@ -483,6 +504,7 @@ def _outcome_record(outcome: ClaimOutcome) -> dict:
         "counterexample_check": refuting["name"] if refuting else None,
         "source": claim.source.as_json() if claim.source is not None else None,
         "severity": claim.severity or None,
+        "severity_reason": claim.severity_reason or None,
     }
 
 

@@ -245,14 +245,16 @@ def test_the_manifest_follows_its_schema_and_names_each_check(tmp_path, capsys):
     by_id = {c["id"]: c for c in manifest["claims"]}
     assert {"axyb:thm3.5", "roth:thm2"} <= set(by_id)
     assert by_id["roth:thm2"]["checks"][0]["function"].endswith(":_thm2_sample")
-    assert by_id["roth:thm1"]["source"] == {"page": None, "equation": "Theorem 1", "lines": [14, 17], "file": "paper.md"}
+    assert by_id["roth:thm1"]["source"] == {"page": None, "equation": "Theorem 1", "lines": [14, 17], "file": "paper.md",
+                                            "quote": ""}
+    assert by_id["axyb:thm3.5"]["source"]["quote"] and by_id["axyb:thm3.5"]["severity_reason"]
     assert by_id["roth:thm1"]["mutants"] == ["drop-b"]
     assert by_id["axyb:thm3.5"]["checks"][0]["function"].startswith("dqverify.proofs.papers.axyb.")
     roth = next(p for p in manifest["papers"] if p["key"] == "roth")
     assert roth["numbered_statements"] == ["lem1", "thm1", "thm2"] and roth["title"].startswith("W. E. Roth")
     assert cli_main(["list", "--papers-from", str(EXAMPLE_FILE), "--paper", "roth"]) == 0
     table = capsys.readouterr().out
-    assert "paper.md, eq. Theorem 2, lines 19-22 [substantive]" in table.replace("\n", " ") or "lines 19-22" in table
+    assert "paper.md, Theorem 2, lines 19-22 [substantive]" in " ".join(table.split()) or "lines 19-22" in table
 
 
 def test_the_authoring_api_is_explicit_and_importable():

@@ -99,3 +99,13 @@ def test_sdqo_citation_index_matches_the_paper_text():
 
     text = (PAPERS_DIR / PAPER_FILES["sdqo"]).read_text(encoding="utf-8")
     assert sdqo.citations_in_text(text) == set(sdqo.CITATIONS)
+
+
+def test_every_claim_has_provenance_and_every_refuted_claim_a_severity():
+    """The registry lint of issue #16 (the text-based checks are in tests/test_provenance.py)."""
+    for claim in registry.claims:
+        source = claim.source
+        assert source is not None and source.file == PAPER_FILES[claim.paper], claim.id
+        assert source.page and source.lines and source.equation, claim.id
+        if claim.expected is Verdict.REFUTED:
+            assert claim.severity in ("substantive", "presentational") and claim.severity_reason, claim.id

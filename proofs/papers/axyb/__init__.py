@@ -8,9 +8,9 @@ Topic modules: :mod:`.representations` (Section 2: psi, psi^c, the semi-tensor p
 """
 from __future__ import annotations
 
-from dqverify.proofs.model import Claim
+from dqverify.proofs.authoring import Claim
 
-from . import algorithms, examples, mutants, representations, theorems
+from . import algorithms, examples, mutants, provenance, representations, theorems
 
 __all__ = ["NUMBERED_STATEMENTS", "claims"]
 
@@ -25,4 +25,4 @@ def claims() -> list[Claim]:
     everything = [*representations.claims(), *theorems.claims(), *algorithms.claims(), *examples.claims()]
     order = {label: index for index, label in enumerate(NUMBERED_STATEMENTS)}
     everything.sort(key=lambda c: order[c.label])           # stable: parts keep their order
-    return mutants.attach(everything)
+    return provenance.annotate(mutants.attach(everything))

@@ -10,9 +10,7 @@ from dqverify.numeric.axyb import (
     solve_axyb,
     solve_axyb_hermitian,
 )
-from dqverify.proofs.bruteforce import axyb_ground_truth, hermitian_ground_truth
-from dqverify.proofs.checks import sampled_check
-from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.authoring import Check, Claim, Verdict, axyb_ground_truth, hermitian_ground_truth, sampled_check
 
 from .instances import axyb_instance, hermitian_instance, instance_record
 from .theorems import printed_formula_7_sample, thm36_11_sample, thm36_11_witness

@@ -74,8 +74,10 @@ from dqverify.numeric.axyb import (
 from dqverify.numeric.notation import read_problem
 from dqverify.numeric.sensitivity import certified_perturbation_bound
 from dqverify.numeric.tiers import to_fraction
-from dqverify.proofs.feasibility import FeasiblePoint, LinearProblem, decide, lower_bound, upper_bound
-from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Mutant, Verdict
+from dqverify.proofs.authoring import Check, CheckContext, CheckResult, Claim, FeasiblePoint, LinearProblem, Mutant, Verdict
+from dqverify.proofs.authoring import certified_lower_bound as lower_bound
+from dqverify.proofs.authoring import certified_upper_bound as upper_bound
+from dqverify.proofs.authoring import decide_feasibility as decide
 
 __all__ = ["claims", "EXAMPLES_DIR", "ROUNDING", "SCAN", "OUTPUT_MOVE", "INPUT_MOVE", "joint_test",
            "detection_thresholds", "example"]

@@ -6,9 +6,7 @@ import numpy as np
 import sympy
 
 from dqverify.numeric import EXACT, DQMatrix
-from dqverify.proofs.bruteforce import random_hermitian, random_low_rank
-from dqverify.proofs.checks import Tally, symbolic_identity_check
-from dqverify.proofs.model import Check
+from dqverify.proofs.authoring import Check, Tally, random_hermitian, random_low_rank, symbolic_identity_check
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
 
 __all__ = ["sym", "to_symbolic", "from_sympy", "axyb_instance", "axyb_instance_of_kind", "hermitian_instance",

@@ -30,9 +30,9 @@ from dqverify.numeric.axyb import (
     solve_axyb_hermitian,
     unknowns_from_vector,
 )
-from dqverify.proofs.bruteforce import axyb_ground_truth, hermitian_ground_truth, random_hermitian
-from dqverify.proofs.checks import fraction_rows, sampled_check
-from dqverify.proofs.model import Check, Claim, Mutant
+from dqverify.proofs.authoring import (
+    Check, Claim, Mutant, axyb_ground_truth, fraction_rows, hermitian_ground_truth, random_hermitian, sampled_check,
+)
 
 from .instances import axyb_instance, hermitian_instance, instance_record
 

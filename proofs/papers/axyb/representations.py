@@ -14,9 +14,10 @@ from __future__ import annotations
 import sympy
 
 from dqverify.numeric import EXACT, DQMatrix
-from dqverify.proofs.checks import SymbolicCase, Tally, fraction_rows, sampled_check, size_grid, symbolic_identity_check
-from dqverify.proofs.model import Check, Claim, Verdict
-from dqverify.proofs.reduction_checks import grid_only, reduction_check
+from dqverify.proofs.authoring import (
+    Check, Claim, SymbolicCase, Tally, Verdict, fraction_rows, grid_only, reduction_check, sampled_check, size_grid,
+    symbolic_identity_check,
+)
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
 from dqverify.symbolic import QuaternionMatrix as SQ
 from dqverify.symbolic import hamilton_product

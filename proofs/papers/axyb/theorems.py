@@ -29,10 +29,10 @@ from dqverify.numeric.axyb import (
     solve_axyb_hermitian,
     unknowns_from_vector,
 )
-from dqverify.proofs.bruteforce import axyb_ground_truth, hermitian_ground_truth
-from dqverify.proofs.checks import SymbolicCase, fraction_rows, sampled_check, size_grid
-from dqverify.proofs.model import Check, Claim, Verdict
-from dqverify.proofs.reduction_checks import reduction_check
+from dqverify.proofs.authoring import (
+    Check, Claim, SymbolicCase, Verdict, axyb_ground_truth, fraction_rows, hermitian_ground_truth, reduction_check,
+    sampled_check, size_grid,
+)
 from dqverify.symbolic import (
     H1,
     H2,
@@ -356,7 +356,7 @@ def _thm36_9_sample(rng, tally):
 
 
 def _thm36_10_shapes(context):
-    from dqverify.proofs.model import CheckResult
+    from dqverify.proofs.authoring import CheckResult
 
     for n in (1, 2, 3):
         A, B = SDQ.generic("A", n, n), SDQ.generic("B", n, n)
@@ -379,7 +379,7 @@ def thm36_11_witness(context):
     of X is (1 - t)^2 + 2 t^2 + t^2 (the off-diagonal coordinate counts twice), least at t = 1/4;
     the Euclidean norm of the coordinates (1 - t, t, -t) that (11) minimizes is least at t = 1/3.
     """
-    from dqverify.proofs.model import CheckResult
+    from dqverify.proofs.authoring import CheckResult
 
     def real(rows):
         return DQMatrix.from_rows([[[v, 0, 0, 0, 0, 0, 0, 0] for v in row] for row in rows])

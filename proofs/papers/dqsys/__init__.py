@@ -22,9 +22,9 @@ Findings:
 """
 from __future__ import annotations
 
-from dqverify.proofs.model import Claim
+from dqverify.proofs.authoring import Claim
 
-from . import corollaries, definitions, examples, projectors, quaternion_lemmas, theorem32
+from . import corollaries, definitions, examples, projectors, provenance, quaternion_lemmas, theorem32
 
 __all__ = ["NUMBERED_STATEMENTS", "claims"]
 
@@ -35,5 +35,5 @@ NUMBERED_STATEMENTS = (
 
 
 def claims() -> list[Claim]:
-    return [*projectors.claims(), *definitions.claims(), *quaternion_lemmas.claims(), *theorem32.claims(),
-            *corollaries.claims(), *examples.claims()]
+    return provenance.annotate([*projectors.claims(), *definitions.claims(), *quaternion_lemmas.claims(),
+                                *theorem32.claims(), *corollaries.claims(), *examples.claims()])

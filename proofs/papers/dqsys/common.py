@@ -6,8 +6,7 @@ from importlib import resources
 from pathlib import Path
 
 from dqverify.numeric import QMatrix
-from dqverify.proofs.checks import sampled_check, symbolic_identity_check
-from dqverify.proofs.model import Check, Mutant
+from dqverify.proofs.authoring import Check, Mutant, sampled_check, symbolic_identity_check
 
 __all__ = ["EXAMPLE", "ETAS", "matrices_record", "sym", "random_q", "sampled", "mutant"]
 

@@ -7,9 +7,9 @@ corroborating evidence.
 from __future__ import annotations
 
 from dqverify.numeric import DQMatrix
-from dqverify.proofs.checks import SymbolicCase, size_grid
-from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
-from dqverify.proofs.reduction_checks import reduction_check
+from dqverify.proofs.authoring import (
+    Check, CheckContext, CheckResult, Claim, SymbolicCase, Verdict, reduction_check, size_grid,
+)
 from dqverify.symbolic import DualQuaternionMatrix as SDQ
 from dqverify.symbolic import reduction as reductions
 

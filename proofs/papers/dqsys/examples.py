@@ -7,7 +7,7 @@ from dqverify.numeric.dqsys import (
     theorem32,
 )
 from dqverify.numeric.notation import read_problem
-from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Mutant, Verdict
+from dqverify.proofs.authoring import Check, CheckContext, CheckResult, Claim, Mutant, Verdict
 
 from .common import EXAMPLE
 from .instances import unit_matrix

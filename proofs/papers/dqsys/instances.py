@@ -4,6 +4,10 @@ Every generator takes a numpy Generator (seeded by the caller) and returns exact
 matrices.  The *kind* an instance was built as is only an intention; what it really is gets
 decided by brute force, and the checks tally that.
 
+The general generators (``low_rank_q``, ``low_rank_dq``, ``eta_hermitian``,
+``eta_hermitian_low_rank``, ``failing``, ``directed``) are the authoring API's
+(:mod:`dqverify.proofs.authoring`); they are re-exported here for the modules of this paper.
+
 Kinds for the system AX = B, XC = D:
 
 * ``consistent``: B = AX, D = XC for a random X;
@@ -21,25 +25,12 @@ import numpy as np
 
 from dqverify.numeric import EXACT, DQMatrix, QMatrix
 from dqverify.numeric.dqsys import R
+from dqverify.proofs.authoring import directed, eta_hermitian, eta_hermitian_low_rank, failing, low_rank_dq, low_rank_q
 
 __all__ = ["low_rank_q", "low_rank_dq", "system_instance", "SYSTEM_KINDS", "eta_hermitian", "eta_hermitian_low_rank",
            "quaternion_system"]
 
 SYSTEM_KINDS = ("consistent", "break (3.1)", "break (3.2)", "break (3.2a)", "break (3.3)", "random")
-
-
-def low_rank_q(rng: np.random.Generator, m: int, n: int, rank: int, bound: int = 2) -> QMatrix:
-    """An integer quaternion matrix of rank at most ``rank`` (F G with F m x r, G r x n)."""
-    if rank <= 0:
-        return QMatrix.zeros(m, n)
-    if rank >= min(m, n):
-        return QMatrix.random_integer(m, n, rng, bound=bound)
-    return QMatrix.random_integer(m, rank, rng, bound=bound) @ QMatrix.random_integer(rank, n, rng, bound=bound)
-
-
-def low_rank_dq(rng: np.random.Generator, m: int, n: int, rank: int) -> DQMatrix:
-    """Standard part of chosen rank (where the theorems break), random dual part."""
-    return DQMatrix.from_parts(low_rank_q(rng, m, n, rank), QMatrix.random_integer(m, n, rng, bound=2))
 
 
 def _random_rank(rng, m, n, deficient_bias: bool = True, least: int = 0) -> int:
@@ -79,21 +70,6 @@ def system_instance(rng: np.random.Generator, kind: str, max_size: int = 3):
     if kind == "random":
         B, D = DQMatrix.random_integer(m, k, rng, bound=2), DQMatrix.random_integer(n, l, rng, bound=2)
     return A, B, C, D
-
-
-def eta_hermitian_low_rank(rng: np.random.Generator, n: int, eta: str) -> DQMatrix:
-    """``F F^{eta*}`` for a DQ matrix F of n x r: eta-Hermitian, standard part of rank <= r."""
-    r = int(rng.integers(0, n + 1))
-    if r == 0:
-        return DQMatrix.zeros(n, n)
-    F = DQMatrix.random_integer(n, r, rng, bound=2)
-    return F @ F.eta_conjugate(eta)
-
-
-def eta_hermitian(rng: np.random.Generator, n: int, eta: str) -> DQMatrix:
-    """A random eta-Hermitian DQ matrix (Z + Z^{eta*})."""
-    Z = DQMatrix.random_integer(n, n, rng, bound=2)
-    return Z + Z.eta_conjugate(eta)
 
 
 def quaternion_system(rng: np.random.Generator, consistent: bool, max_size: int = 2):
@@ -137,21 +113,6 @@ def _rank_below(rng: np.random.Generator, m: int, n: int, gap: int = 1, least: i
     """A rank in ``least .. min(m, n) - gap`` (at least 0): leaves room for a projector to be nonzero."""
     top = max(0, min(m, n) - gap)
     return int(rng.integers(min(least, top), top + 1))
-
-
-def failing(conditions: dict[str, bool], names: dict[str, str]) -> list[str]:
-    """The slugs of ``names`` (slug -> condition name) whose condition is false, in order."""
-    return [slug for slug, name in names.items() if not conditions[name]]
-
-
-def directed(rng: np.random.Generator, build, accept, tries: int):
-    """``build(rng)`` again until ``accept(instance)`` (at most ``tries`` draws; the last draw otherwise)."""
-    instance = build(rng)
-    for _ in range(tries - 1):
-        if accept(instance):
-            return instance
-        instance = build(rng)
-    return instance
 
 
 def _only(names: dict[str, str], conditions_of, *slugs: str):

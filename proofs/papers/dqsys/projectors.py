@@ -8,8 +8,7 @@ from dqverify.numeric.dqsys import (
     pinv,
     rank,
 )
-from dqverify.proofs.checks import sampled_check
-from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.authoring import Check, Claim, Verdict, sampled_check
 
 from .common import ETAS, matrices_record
 from .instances import (

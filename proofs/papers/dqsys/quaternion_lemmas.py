@@ -14,8 +14,7 @@ from dqverify.numeric.dqsys import (
     stacked,
     theorem24,
 )
-from dqverify.proofs.bruteforce import solution_set
-from dqverify.proofs.model import Claim, Verdict
+from dqverify.proofs.authoring import Claim, Verdict, solution_set
 
 from .common import matrices_record, mutant, random_q, sampled
 from .instances import (

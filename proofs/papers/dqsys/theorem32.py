@@ -24,8 +24,7 @@ from dqverify.numeric.dqsys import (
     system_matrix,
     theorem32,
 )
-from dqverify.proofs.bruteforce import solution_set
-from dqverify.proofs.model import Claim, Verdict
+from dqverify.proofs.authoring import Claim, Verdict, solution_set
 
 from .common import matrices_record, mutant, random_q, sampled
 from .instances import (

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import re
 
-from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
+from dqverify.proofs.authoring import Check, CheckContext, CheckResult, Claim, Verdict
 
-from . import algebra, functions, handeye, mutants, optimization
+from . import algebra, functions, handeye, mutants, optimization, provenance
 
 NUMBERED_STATEMENTS = (
     "thm2.1", "thm2.2", "prop3.1", "thm3.2", "cor3.3", "cor3.4", "thm3.5", "thm3.6", "thm4.1",
@@ -63,5 +63,5 @@ def claims() -> list[Claim]:
                  reading="The paper has Theorems 2.1 and 2.2 only; the mathematical claim itself (the k-th eigenvalue "
                          "is standard) follows from Theorem 2.1 and is checked on its own.",
                  checks=(Check("citations resolve", "exact", _xref),))
-    return mutants.attach([*algebra.claims(), *functions.claims(), *algebra.power_claims(),
-                           *optimization.claims(), xref, *handeye.claims()])
+    return provenance.annotate(mutants.attach([*algebra.claims(), *functions.claims(), *algebra.power_claims(),
+                                               *optimization.claims(), xref, *handeye.claims()]))

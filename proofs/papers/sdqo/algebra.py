@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import sympy
 
-from dqverify.proofs.checks import SymbolicCase, symbolic_identity_check
-from dqverify.proofs.model import Check, Claim, Verdict
-from dqverify.proofs.reduction_checks import grid_only
+from dqverify.proofs.authoring import Check, Claim, SymbolicCase, Verdict, grid_only, symbolic_identity_check
 from dqverify.symbolic import hamilton_product
 
 __all__ = ["claims"]

@@ -29,8 +29,7 @@ from dqverify.numeric.dqfunctions import (
     two_norm,
 )
 from dqverify.numeric.dual import DualNumber
-from dqverify.proofs.checks import sampled_check
-from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.authoring import Check, Claim, Verdict, sampled_check
 
 from . import families
 
@@ -409,7 +408,7 @@ def thm22_search(rng, label: str) -> dict:
             worst_psd = (x, form)
         if x.standard.data.any() and not (form > 0 and form.is_appreciable()):
             worst_pd = (x, form)
-    from dqverify.proofs.bruteforce import solution_set
+    from dqverify.proofs.authoring import solution_set
 
     real = A.standard.real_representation()
     space = solution_set(real, EXACT.zeros((real.shape[0], 1)))

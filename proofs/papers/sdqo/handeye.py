@@ -20,8 +20,7 @@ import sympy
 
 from dqverify.numeric.dqfunctions import DualQuaternion, qconj, qmul
 from dqverify.numeric.dual import DualNumber
-from dqverify.proofs.checks import SymbolicCase, Tally, sampled_check, symbolic_identity_check
-from dqverify.proofs.model import Check, Claim, Verdict
+from dqverify.proofs.authoring import Check, Claim, SymbolicCase, Tally, Verdict, sampled_check, symbolic_identity_check
 
 __all__ = ["claims"]
 

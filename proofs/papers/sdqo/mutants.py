@@ -25,9 +25,7 @@ from dqverify.numeric.dqfunctions import (
     rotation_quaternion,
     two_norm,
 )
-from dqverify.proofs.checks import sampled_check
-from dqverify.proofs.finite_models import FiniteSDQO, random_model
-from dqverify.proofs.model import Check, Claim, Mutant
+from dqverify.proofs.authoring import Check, Claim, FiniteSDQO, Mutant, random_sdqo_model as random_model, sampled_check
 
 from . import functions, handeye
 from .functions import family_sample, thm22_search

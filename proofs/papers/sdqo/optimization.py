@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import sympy
 
-from dqverify.proofs.checks import Tally, sampled_check
-from dqverify.proofs.finite_models import random_model
-from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
+from dqverify.proofs.authoring import (
+    Check, CheckContext, CheckResult, Claim, Tally, Verdict, random_sdqo_model as random_model, sampled_check,
+)
 
 __all__ = ["claims"]
 
