@@ -25,6 +25,7 @@ from dqverify.proofs.runner import (
 )
 
 from .baseline import compare, load_baseline
+from .budget import fork_available, run_within_budget
 from .claims import PAPERS_HELP, add_paper_options, exit_code, registry_for, select_claims
 from .errors import UsageError
 from .files import check_output_file, read_json, refuse_overwrite, write_all_atomic
@@ -282,54 +283,31 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _replay_within_budget(claim, document, args: argparse.Namespace, timeout: float) -> int:
-    """Replay in a forked child killed after ``timeout`` seconds (the claim's budget, ``--timeout``):
-    an edited counterexample (larger sizes) cannot run unbounded.  ``--timeout 0`` or no fork:
-    in this process, without a budget."""
+    """Replay in a forked child killed after ``timeout`` seconds (the claim's budget, ``--timeout``;
+    :func:`dqverify.cli.budget.run_within_budget`): an edited counterexample (larger sizes) cannot run
+    unbounded.  ``--timeout 0`` or no fork: in this process, without a budget."""
     from dqverify.errors import InputError
-    from dqverify.proofs.runner import fork_available
 
     if not timeout or not fork_available():
         return replay_claim(claim, document, args.replay, args.seed, args.quick, sys.stdout)
     import io
-    import multiprocessing
-    import os
-    import signal
 
-    fork = multiprocessing.get_context("fork")
-    receive, send = fork.Pipe(duplex=False)
-
-    def child() -> None:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)     # the parent handles Ctrl-C and kills us
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    def compute(progress) -> tuple:
         out = io.StringIO()
         try:
-            code = replay_claim(claim, document, args.replay, args.seed, args.quick, out)
-            send.send(("exit", code, out.getvalue()))
+            return "exit", replay_claim(claim, document, args.replay, args.seed, args.quick, out), out.getvalue()
         except InputError as error:
-            send.send(("input", str(error), out.getvalue()))
-        except BaseException as error:                   # reported as one line by the parent
-            send.send(("error", f"{type(error).__name__}: {str(error)[:200]}", out.getvalue()))
+            return "input", str(error), out.getvalue()
+        except Exception as error:                        # reported as one line below
+            return "error", f"{type(error).__name__}: {str(error)[:200]}", out.getvalue()
 
-    process = fork.Process(target=child, daemon=True)
-    process.start()
-    send.close()
-    try:
-        if not receive.poll(timeout):
-            raise UsageError(f"the replay of {claim.id} exceeded the {timeout:g} s budget (--timeout); "
-                             f"the counterexample may be larger than the claim's checks allow")
-        try:
-            kind, value, text = receive.recv()
-        except EOFError:
-            raise UsageError(f"the replay of {claim.id} ended without a result (exit code "
-                             f"{process.exitcode if process.exitcode is not None else 'unknown'})") from None
-    finally:
-        if process.is_alive():
-            try:
-                os.kill(process.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-        process.join()
-        receive.close()
+    status, value = run_within_budget(compute, timeout, name=f"dqverify replay {claim.id}")
+    if status == "timeout":
+        raise UsageError(f"the replay of {claim.id} exceeded the {timeout:g} s budget (--timeout); "
+                         f"the counterexample may be larger than the claim's checks allow")
+    if status != "ok":
+        raise UsageError(f"the replay of {claim.id} failed: {value}")
+    kind, value, text = value
     sys.stdout.write(text)
     if kind == "exit":
         return value

@@ -34,20 +34,36 @@ MAX_INPUT_BYTES = 64 * 1024 * 1024
 STDIN = "-"
 
 
+#: Inputs are read this many bytes at a time (memory grows with the input, not with the limit).
+READ_CHUNK = 1 << 20
+
+
+def _read_capped(handle, limit: int) -> bytes:
+    """At most ``limit + 1`` bytes of ``handle``, read in chunks until the end or past the limit."""
+    data = bytearray()
+    while len(data) <= limit:
+        chunk = handle.read(min(READ_CHUNK, limit + 1 - len(data)))
+        if not chunk:
+            break
+        data += chunk
+    return bytes(data)
+
+
 def read_input(path: str | Path, what: str, limit: int = MAX_INPUT_BYTES) -> bytes:
-    """The bytes of ``path`` (``-``: standard input), read once and at most ``limit`` of them."""
+    """The bytes of ``path`` (``-``: standard input), read once and at most ``limit`` of them
+    (one byte more tells that the input is larger: it is refused before anything is parsed)."""
     if str(path) == STDIN:
         stream = getattr(sys.stdin, "buffer", None)
         if stream is None:
             raise UsageError(f"cannot read {what} from standard input")
-        raw = stream.read(limit + 1)
+        raw = _read_capped(stream, limit)
         shown = "(standard input)"
     else:
         path = Path(path)
         shown = str(path)
         try:
             with open(path, "rb") as handle:
-                raw = handle.read(limit + 1)
+                raw = _read_capped(handle, limit)
         except FileNotFoundError:
             raise UsageError(f"cannot read {what} {path}: no such file (it does not exist)") from None
         except IsADirectoryError:

@@ -4,19 +4,35 @@ and solutions of AX = B, XC = D in every tier (paper dqsys, Theorem 3.2, Corolla
 Two entry points, dispatched by :mod:`dqverify.cli.main`:
 
 * :func:`add_parser` adds the ``solve`` subcommand to an argparse subparsers object;
-* :func:`run` runs it and returns the exit code (0), or raises
+* :func:`run` runs it and returns the exit code (0; 1 when an iterative solver did not reach its
+  tolerance, with the JSON written all the same and ``"converged": false``), or raises
   :class:`dqverify.cli.errors.UsageError` with a one-line message for every bad input (exit code 2).
 
 Output (versioned, ``"schema": "dqverify.solution/1"``)::
 
     {"schema", "problem", "form", "tier", "input", "sizes": {"m", "n", "p"},
      "consistent", "consistency_basis", "certificate", "X", "Y",
-     "residual_FR", "residual_kind", "agreement"}
+     "residual_FR", "residual_kind", "agreement", "converged", "numbers",
+     ["iterations"] (structured), ["convergence"] (not converged: stop_reason, tolerance,
+     final_relative_residual, basis)}
 
 A matrix is a list of rows; an entry is a list of 8 strings in the component order of
-:mod:`dqverify.conventions`: exact rationals (``"-37/100"``) in the exact tier, decimals with
-``--dps`` significant digits of the tier's value otherwise.  The ball tier reports midpoints
-and, in ``X_radius`` / ``Y_radius`` / ``residual_FR_radius``, the largest radius.
+:mod:`dqverify.conventions`, written as the ``numbers`` field says (:func:`_number_format`):
+exact rationals (``"-37/100"``) in the exact tier; in float64 the shortest decimal that reads
+back as the same double (at most 17 significant digits, Python's ``repr``); in mp and ball
+decimals with the tier's own digits (mp ``--dps``, ball ``floor(prec log10 2)``); ``--digits N``
+writes N significant digits in every tier.  The ball tier reports midpoints and, in ``X_radius``
+/ ``Y_radius`` / ``residual_FR_radius``, the largest radius.
+
+``converged`` (issue #15) is true for the direct solvers (dense, exact, ball) and, for the
+iterative structured solver, says whether it reached its tolerance: the solver's own flag, or,
+where the solver reports none, its final relative residual against its tolerance
+(:func:`_convergence`).  ``iterations`` is present for the iterative solver.  A solve that did
+not converge writes its JSON and exits 1 with one line on stderr; nothing is silent.
+
+Shapes are checked while the input is read (issue #19): a problem JSON's shapes are pre-scanned
+before its numbers are built (:func:`dqverify.numeric.notation.json_shapes`), text notation's
+after each matrix is split, against the size limits below and :data:`MAX_INPUT_ENTRIES`.
 
 The dqsys problems (``dqsys``, ``dqsys-eta``) run in every tier: exact by brute force over Q
 (:func:`numeric.dqsys_solve.solve_dqsys`), float64 / mp / ball by
@@ -26,7 +42,8 @@ least-squares route; structured by default), their exact or refined reference ru
 
     {"schema", "problem", "equations", "eta", "tier", "input", "sizes", "consistent", "consistency_basis",
      "certificate", "solution_set_dimension", "X", "X_source", "formula", "formula_agrees",
-     "paper_conditions", "paper_rank_conditions", "method", "agreement", ["X_formula"],
+     "paper_conditions", "paper_rank_conditions", "method", "agreement", "converged", "numbers",
+     ["iterations", "convergence"] (structured), ["X_formula"],
      ["residual_FR_squared"] (exact), ["solution_set_dimension_basis", "formula_backward_error", "tolerance",
      "residual_FR", "residual_kind", "backward_error", "solver", "X_radius", "residual_FR_radius"] (others)}
 
@@ -70,6 +87,7 @@ from dqverify.numeric.notation import NotationError, check_range, format_dq_text
 from dqverify.numeric.tiers import EXACT, tier_by_name, to_fraction
 from dqverify.schemas import SOLUTION_SCHEMA
 
+from .budget import run_within_budget
 from .errors import UsageError
 from .files import STDIN, check_output_file, read_input, refuse_overwrite, write_atomic
 
@@ -118,8 +136,14 @@ PROGRESS_EVERY_SECONDS = 5.0
 REFERENCE_UNKNOWN_LIMIT = UNKNOWN_LIMITS["exact"]
 #: --dps at most this: mp, ball and decimal output stay bounded (a solve at 1000 digits takes seconds).
 MAX_DPS = 1000
+#: --maxiter at most this.
+MAX_ITERATIONS = 10_000_000
+#: No input holds more DQ entries than this, all matrices together (checked while reading, before the
+#: numbers are built): the largest square problem any tier takes (structured float64, n = 512: 4.2
+#: million real unknowns) has 3 * 512**2 = 786,432.
+MAX_INPUT_ENTRIES = 1_048_576
 #: Exponents this long make exact parsing of one number take seconds to forever (10**10**7).
-_HUGE_EXPONENT = re.compile(r"\d[eE][+-]?0*\d{7,}")
+_HUGE_EXPONENT = re.compile(rb"(?<=\d)[eE][+-]?0*\d{7}")
 
 _EPILOG = """\
 problems:
@@ -173,7 +197,21 @@ input: a problem JSON (schema dqverify.problem/1) or text in the papers' notatio
   C = [ ... ] + [ ... ] eps
   (dqsys: A, B, C, D, or only A, B, or only C, D; dqsys-eta: A, B; other names are ignored)
 
-exit codes: 0 solved, 2 usage or input error (one line on stderr)
+numbers in the output (the "numbers" field says which rule was applied):
+  exact    exact rationals ("-37/100")
+  float64  the shortest decimal that reads back as the same double: at most 17 significant
+           digits, round-trip exact (float(text) is the computed value); never padded to --dps
+  mp       --dps significant digits (the tier's precision)
+  ball     the midpoints to the tier's digits, floor(prec log10 2); radii in X_radius, Y_radius
+  --digits N writes N significant digits instead, in every tier (exact too: then rounded)
+
+iterations: the structured solver runs LSQR to its tolerance ("solver": {"tolerance"} in the JSON)
+  within --maxiter steps (default: the solver's own limit).  "converged" says whether it got
+  there, "iterations" how many steps it took; a solve that stops short exits 1 (see below).
+
+exit codes: 0 solved, 1 the iterative solver did not reach its tolerance (the JSON is written,
+  with "converged": false, and one line on stderr says so), 2 usage or input error (one line
+  on stderr; the input is refused while it is read when its shapes exceed the limits)
 
 examples:
   dqverify solve axyb --input examples/axyb-ex4.2.txt
@@ -181,6 +219,7 @@ examples:
   dqverify solve axyb-hermitian --input examples/axyb-ex4.4.txt --text
   dqverify solve axyb --input problem.json --tier float64 --certify --form printed
   dqverify solve axyb --input big.json --tier float64 --method structured --output sol.json
+  dqverify solve axyb --input big.json --tier float64 --method structured --maxiter 200 --digits 8
   dqverify solve axyb --input floats.json --tier float64 --reference exact --reference-budget 120
   dqverify solve dqsys --input examples/dqsys-ex4.1.txt
   dqverify solve dqsys-eta --eta j --input problem.json --text
@@ -205,15 +244,23 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                             "(AX = B and/or XC = D, Theorem 3.2) or dqsys-eta (eta-Hermitian AX = B)")
     solve.add_argument("--input", metavar="FILE", type=Path, required=True,
                        help="problem JSON (schema dqverify.problem/1) or papers' notation ('-': standard "
-                            "input; read once, at most 64 MiB); "
+                            "input; read once, at most 64 MiB and 1,048,576 entries; shapes over the limits are "
+                            "refused before the numbers are read); "
                             "must define matrices A, B and C (axyb); A, B, C, D, or A, B, or C, D (dqsys)")
     solve.add_argument("--tier", choices=TIERS, default="exact",
                        help="tier of exactness (default exact)")
     solve.add_argument("--eta", choices=("i", "j", "k"),
                        help="dqsys-eta only (required there): solve for X with X^{eta*} = X")
     solve.add_argument("--dps", type=_dps, default=50, metavar="N",
-                       help="decimal digits: mp precision, ball precision ceil(3.33 N) + 10 bits, and the "
-                            f"significant digits of decimal output (default 50, at most {MAX_DPS})")
+                       help="decimal digits of precision: mp at N digits, ball at ceil(3.33 N) + 10 bits "
+                            f"(default 50, at most {MAX_DPS}); float64 is unaffected")
+    solve.add_argument("--digits", type=_digits_option, default=None, metavar="N",
+                       help="significant digits of the numbers written (JSON and --text); default: as the tier "
+                            "holds them: float64 the shortest round-trip decimal (at most 17 digits), mp --dps, "
+                            "ball its precision's digits, exact the exact rationals")
+    solve.add_argument("--maxiter", type=_maxiter, default=None, metavar="N",
+                       help="--method structured: at most N LSQR iterations (default: the solver's own). A "
+                            "solve that stops short of its tolerance exits 1 and writes \"converged\": false")
     solve.add_argument("--form", choices=("corrected", "printed"), default=None,
                        help="axyb problems: corrected formulas (default) or the paper's printed ones")
     solve.add_argument("--output", metavar="FILE", type=Path,
@@ -251,6 +298,26 @@ def _budget(text: str) -> float:
     return value
 
 
+def _digits_option(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--digits needs a whole number of digits, not {text[:40]!r}") from None
+    if not (1 <= value <= MAX_DPS):
+        raise argparse.ArgumentTypeError(f"--digits must lie in 1 .. {MAX_DPS}; got {value}")
+    return value
+
+
+def _maxiter(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--maxiter needs a whole number of iterations, not {text[:40]!r}") from None
+    if not (1 <= value <= MAX_ITERATIONS):
+        raise argparse.ArgumentTypeError(f"--maxiter must lie in 1 .. {MAX_ITERATIONS}; got {value}")
+    return value
+
+
 def _dps(text: str) -> int:
     try:
         value = int(text)
@@ -280,16 +347,32 @@ def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
 
-def _read_matrices(path: Path, problem: str) -> dict:
-    """Read every matrix of the input file exactly and check the declared problem."""
+def _read_matrices(path: Path, problem: str, check_shapes=None) -> dict:
+    """Read every matrix of the input file exactly and check the declared problem.
+
+    The input is read once (at most :data:`dqverify.cli.files.MAX_INPUT_BYTES`); ``check_shapes``
+    (``{name: (rows, columns)}`` -> None, raising :class:`UsageError`) sees the shapes before the
+    numbers are built, and :data:`MAX_INPUT_ENTRIES` caps the entries of all matrices together."""
 
     raw = read_input(path, "input")             # once: FIFOs and standard input work
     if str(path) == STDIN:
         path = Path("(standard input)")
-    if _HUGE_EXPONENT.search(raw.decode("utf-8", errors="replace")):
+    if _HUGE_EXPONENT.search(raw):                     # on the bytes: the digits are ASCII
         raise UsageError(f"{path}: a number has an exponent of 7 or more digits; write it out or scale the problem")
+
+    def shapes_within_limits(shapes: dict) -> None:
+        entries = sum(rows * columns for rows, columns in shapes.values())
+        if entries > MAX_INPUT_ENTRIES:
+            listed = ", ".join(f"{name} {r}x{c}" for name, (r, c) in list(shapes.items())[:6])
+            raise UsageError(f"{path}: the matrices hold {entries} entries ({listed}); at most {MAX_INPUT_ENTRIES} "
+                             f"are read (checked before the numbers were read)")
+        if check_shapes is not None:
+            check_shapes(shapes)
+
     try:
-        declared, matrices = parse_problem_bytes(raw, str(path), EXACT)
+        declared, matrices = parse_problem_bytes(raw, str(path), EXACT, check_shapes=shapes_within_limits)
+    except UsageError:
+        raise
     # NotationError is the documented failure; the others are parser gaps (e.g. "1/0", "1e-5/3",
     # deeply nested JSON) that must still end as one line, not a traceback.
     except (NotationError, ValueError, ZeroDivisionError, RecursionError) as error:
@@ -308,9 +391,27 @@ def _read_matrices(path: Path, problem: str) -> dict:
     return matrices
 
 
-def _read_input(path: Path, problem: str):
-    """Read A, B, C exactly; check names, problem and sizes.  Returns (A, B, C)."""
-    matrices = _read_matrices(path, problem)
+def _read_input(path: Path, problem: str, check_sizes=None):
+    """Read A, B, C exactly; check names, problem and sizes.  Returns (A, B, C).
+
+    ``check_sizes(m, n, p, exact)`` refuses a problem over the limits while it is read: with
+    ``exact`` False, from the shapes known so far (missing sizes count as 1, a lower bound)."""
+
+    def check_shapes(shapes: dict) -> None:
+        if check_sizes is None:
+            return
+        A, B, C = shapes.get("A"), shapes.get("B"), shapes.get("C")
+        if A and B and C:
+            (m, n), (n2, p), (mc, pc) = A, B, C
+            if n == n2 and (m, p) == (mc, pc):
+                check_sizes(m, n, p, True)
+            return                                  # sizes that do not conform are reported below
+        m = (A or C or (1, 1))[0]
+        n = (A[1] if A else B[0]) if (A or B) else 1
+        p = (B or C or (1, 1))[1]
+        check_sizes(m, n, p, False)
+
+    matrices = _read_matrices(path, problem, check_shapes)
     missing = [name for name in "ABC" if name not in matrices]
     if missing:
         found = ", ".join(sorted(matrices)) or "none"
@@ -357,10 +458,114 @@ class _Decimals:
                              min_fixed=-4, max_fixed=self.digits + 1)
 
 
-def _number(value: Any, exact: bool, decimals: _Decimals) -> str:
+def _shortest_double(value: Fraction) -> str:
+    """The shortest decimal that reads back as the same double (Python's ``repr``: at most 17
+    significant digits); ``value`` is the exact rational of a float64 number."""
+    number = float(value)
+    return "0" if number == 0 else repr(number)
 
-    fraction = to_fraction(value)
-    return str(fraction) if exact else decimals(fraction)
+
+def _number_format(tier, digits: int | None) -> tuple[Any, dict]:
+    """How the numbers of a solution are written: (writer of an exact rational, the ``numbers`` field).
+
+    The tier decides (issue #15, honest output digits): exact rationals in an exact tier; the
+    shortest round-trip decimal of a native double (17 significant digits at most, so
+    ``float(text)`` is the computed value); the tier's own digits otherwise (mp: ``--dps``, ball:
+    ``floor(prec log10 2)``).  ``digits`` (``--digits``) overrides, in every tier."""
+    if digits is not None:
+        rule = f"--digits {digits}: {digits} significant digits of each value" + \
+               (" (rounded from the exact rationals)" if tier.is_exact else "")
+        return _Decimals(digits), {"format": "decimal", "significant_digits": digits, "round_trip": False,
+                                   "rule": rule}
+    if tier.is_exact:
+        return str, {"format": "exact rational", "significant_digits": None, "round_trip": True,
+                     "rule": "exact rationals p/q (the exact tier)"}
+    if tier.native:
+        return _shortest_double, {"format": "decimal", "significant_digits": 17, "round_trip": True,
+                                  "rule": "the shortest decimal that reads back as the same double (at most 17 "
+                                          "significant digits)"}
+    shown = int(tier.digits)
+    what = "the midpoints, " if tier.encloses else ""
+    return _Decimals(shown), {"format": "decimal", "significant_digits": shown, "round_trip": False,
+                              "rule": f"{what}{shown} significant digits, the digits {tier.describe()} carries"}
+
+
+def _backward_error(residual: Any, A, B, C, X, Y) -> float | None:
+    """``||AX - YB - C|| / (||C|| + ||A|| ||X|| + ||Y|| ||B||)`` in the F^R-norm, as a float: the
+    normwise backward error of the answer, the quantity LSQR's stopping test S1 bounds (None when
+    it cannot be formed)."""
+    def norm(M) -> float:
+        return math.sqrt(float(to_fraction(M.norm_squared())))
+
+    try:
+        with X.tier.context():
+            scale = norm(C) + norm(A) * norm(X) + norm(Y) * norm(B)
+        value = abs(float(to_fraction(residual)))
+    except (ArithmeticError, ValueError, TypeError, AttributeError):
+        return None
+    return value / scale if scale else value
+
+
+def _convergence(solution, details: dict, relative_residual) -> dict:
+    """Whether an iterative solve reached its tolerance (issue #15: no silent non-convergence).
+
+    The solver's own flag when it gives one (an attribute ``converged`` of the solution, or the
+    ``converged`` of its details); otherwise computed here: the final relative residual (of the
+    residual or normal-equation history, or the answer's normwise backward error) against the
+    solver's tolerance.
+    When neither is known, convergence is not established and counts as not converged.
+    ``relative_residual()`` gives the answer's backward error (called only without a flag)."""
+    flag = getattr(solution, "converged", None)
+    if flag is None:
+        flag = details.get("converged")
+    iterations = getattr(solution, "iterations", None)
+    if iterations is None:
+        iterations = details.get("iterations")
+    tolerance = details.get("tolerance")
+    finals = [history[-1] for history in (details.get("history"), details.get("normal_history"))
+              if isinstance(history, list) and history and isinstance(history[-1], (int, float))]
+    if flag is None:
+        relative = relative_residual()
+        if relative is not None:
+            finals.append(relative)
+    final = min(finals) if finals else None
+    if flag is not None:
+        converged, basis = bool(flag), "the solver's own stopping test"
+    elif tolerance is not None and final is not None:
+        converged = final <= float(tolerance)
+        basis = "computed here: the final relative residual against the solver's tolerance (the solver gives no flag)"
+    else:
+        converged, basis = False, "not established: the solver reports neither a flag nor a residual and a tolerance"
+    return {"converged": converged, "iterations": iterations, "stop_reason": details.get("stop_reason"),
+            "tolerance": tolerance, "final_relative_residual": final, "basis": basis}
+
+
+def _convergence_fields(method: str, state: dict | None) -> dict:
+    """The ``converged`` (and ``iterations``) fields of the solution JSON."""
+    if method != "structured" or state is None:
+        return {"converged": True}
+    out: dict[str, Any] = {"converged": bool(state["converged"])}
+    if state["iterations"] is not None:
+        out["iterations"] = int(state["iterations"])
+    if not state["converged"]:
+        out["convergence"] = {key: state[key] for key in ("stop_reason", "tolerance", "final_relative_residual",
+                                                          "basis") if state[key] is not None}
+    return out
+
+
+def _not_converged(label: str, state: dict, shown: str, args) -> int:
+    """The one line and exit code 1 of a solve whose iterative solver stopped short of its tolerance
+    (its JSON has been written, with ``"converged": false``)."""
+    steps = f"after {state['iterations']} iterations" if state["iterations"] is not None else ""
+    why = f" ({state['stop_reason']})" if state["stop_reason"] else ""
+    final = state["final_relative_residual"]
+    against = (f"; relative residual {final:.3g} against the tolerance {float(state['tolerance']):.3g}"
+               if final is not None and state["tolerance"] is not None else "")
+    where = f"written to {args.output}" if args.output is not None else "written to stdout"
+    print(f"{label}: NOT converged: the structured solver stopped {steps}{why}{against}; {shown}; the answer is "
+          f"not to be trusted (JSON {where} with \"converged\": false); raise --maxiter or use --method dense",
+          file=sys.stderr)
+    return 1
 
 
 def _ball_residual(A, B, C, X, Y):
@@ -370,12 +575,12 @@ def _ball_residual(A, B, C, X, Y):
 
 # --- solving -------------------------------------------------------------------------------------
 
-def _solve(problem: str, A, B, C, form: str, method: str = "dense"):
+def _solve(problem: str, A, B, C, form: str, method: str = "dense", maxiter: int | None = None):
 
     solver = solve_axyb if problem == "axyb" else solve_axyb_hermitian
     try:
         if method == "structured":
-            return solve_axyb_structured(A, B, C, hermitian=problem == "axyb-hermitian")
+            return solve_axyb_structured(A, B, C, hermitian=problem == "axyb-hermitian", maxiter=maxiter)
         return solver(A, B, C, form=form)
     except ValueError as error:
         raise UsageError(_one_line(error)) from None
@@ -493,147 +698,22 @@ def _agreement_field(args: argparse.Namespace, tier, A, B, C, solution, unknowns
     return {**requested, "skipped": f"the {label} reference failed: {value}"}
 
 
-def _say(message: str) -> None:
-    try:
-        print(message, file=sys.stderr, flush=True)
-    except (OSError, ValueError):
-        pass
-
-
 def _within_budget(compute, budget: float, label: str) -> tuple[str, Any]:
-    """``compute(progress)`` in a forked child killed after ``budget`` seconds (0: no budget, in
-    this process).  Returns ``("ok", value)``, ``("timeout", last progress message)`` or
-    ``("error", message)``.
+    """``compute(progress)`` within ``budget`` seconds (0: no budget, in this process), by
+    :func:`dqverify.cli.budget.run_within_budget`.  Returns ``("ok", value)``, ``("timeout", last
+    progress message)`` or ``("error", message)``.
 
-    Progress messages of the child are relayed to stderr once it has run for
+    Progress messages are relayed to stderr once the reference has run for
     :data:`PROGRESS_AFTER_SECONDS`, and a line every :data:`PROGRESS_EVERY_SECONDS` says it is
-    still running.  Ctrl-C and SIGTERM stop the child with the parent.
+    still running.
     """
-    import multiprocessing
-    import time
-
-    started = time.monotonic()
-
-    def line(text: str) -> str:
-        return (f"dqverify solve: {label} reference: {text} [{time.monotonic() - started:.0f} s"
+    def line(text: str, elapsed: float) -> str:
+        return (f"dqverify solve: {label} reference: {text} [{elapsed:.0f} s"
                 + (f" of the {budget:g} s budget" if budget else "") + "; --reference none skips it]")
 
-    if not budget or "fork" not in multiprocessing.get_all_start_methods():
-        def progress(text: str) -> None:
-            if time.monotonic() - started >= PROGRESS_AFTER_SECONDS:
-                _say(line(text))
-        try:
-            return "ok", compute(progress)
-        except (ArithmeticError, ValueError, MemoryError) as error:
-            return "error", _one_line(f"{type(error).__name__}: {error}")[:300]
-
-    import os
-    import signal
-    import warnings
-
-    fork = multiprocessing.get_context("fork")
-    receive, send = fork.Pipe(duplex=False)
-
-    def child() -> None:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)       # the parent handles Ctrl-C and kills us
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        _die_with_parent()
-        _one_blas_thread()
-        try:
-            value = compute(lambda text: send.send(("progress", str(text))))
-            send.send(("ok", value))
-        except BaseException as error:                     # reported as one line by the parent
-            send.send(("error", _one_line(f"{type(error).__name__}: {error}")[:300]))
-        finally:
-            send.close()
-
-    for stream in (sys.stdout, sys.stderr):                # nothing buffered is written twice
-        try:
-            stream.flush()
-        except (AttributeError, OSError, ValueError):
-            pass
-    process = fork.Process(target=child, daemon=True, name=f"dqverify {label} reference")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)   # "multi-threaded, fork() may deadlock" (3.12+)
-        process.start()
-    send.close()
-    deadline = started + budget
-    last, said = "running", None
-    try:
-        while True:
-            now = time.monotonic()
-            if now >= deadline:
-                return "timeout", last
-            elapsed = now - started
-            if elapsed >= PROGRESS_AFTER_SECONDS and (said is None or now - said >= PROGRESS_EVERY_SECONDS):
-                _say(line(last))
-                said = now
-            wait = deadline - now
-            if elapsed < PROGRESS_AFTER_SECONDS:
-                wait = min(wait, PROGRESS_AFTER_SECONDS - elapsed)
-            else:
-                wait = min(wait, PROGRESS_EVERY_SECONDS - (now - said))
-            if not receive.poll(max(wait, 0.0)):
-                continue
-            try:
-                kind, value = receive.recv()
-            except EOFError:
-                code = process.exitcode if process.exitcode is not None else "unknown"
-                return "error", f"the reference process ended without a result (exit code {code})"
-            if kind == "progress":
-                last = value
-                if time.monotonic() - started >= PROGRESS_AFTER_SECONDS:
-                    _say(line(last))
-                    said = time.monotonic()
-                continue
-            return kind, value
-    finally:
-        if process.is_alive():
-            try:
-                os.kill(process.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-        process.join()
-        receive.close()
-
-
-def _one_blas_thread() -> None:
-    """In the reference child only (a forked copy that exits when done): OpenBLAS on one thread.
-
-    The reference's float64 work is a few products and one Cholesky factorization of a Gram matrix
-    of at most 1000 rows (milliseconds on one core).  OpenBLAS threads that spin for a busy core
-    can make the same calls take seconds on a loaded machine.  Linux with numpy's OpenBLAS only;
-    elsewhere, or if the library is not found, nothing changes.
-    """
-    try:
-        import ctypes
-
-        with open("/proc/self/maps") as maps:
-            paths = {line.split()[-1] for line in maps if "openblas" in line.split()[-1].lower()
-                     and ".so" in line.split()[-1]}
-        for path in sorted(paths):
-            library = ctypes.CDLL(path)
-            for name in ("scipy_openblas_set_num_threads64_", "openblas_set_num_threads64_",
-                         "scipy_openblas_set_num_threads", "openblas_set_num_threads"):
-                setter = getattr(library, name, None)
-                if setter is not None:
-                    setter(1)
-                    break
-    except (OSError, AttributeError, ValueError):
-        pass
-
-
-def _die_with_parent() -> None:
-    """Linux: the kernel kills the reference child when the command dies, however it dies."""
-    if not sys.platform.startswith("linux"):
-        return
-    try:
-        import ctypes
-        import signal
-
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)     # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        pass
+    return run_within_budget(compute, budget, name=f"dqverify {label} reference", line=line,
+                             progress_after=PROGRESS_AFTER_SECONDS, progress_every=PROGRESS_EVERY_SECONDS,
+                             single_thread_blas=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -647,22 +727,33 @@ def run(args: argparse.Namespace) -> int:
         args.form = "corrected"
     tier = _tier(args.tier, args.dps)
     _check_output(args.output, args.input)
-    A, B, C = _read_input(args.input, args.problem)
+
+    def check_sizes(m: int, n: int, p: int, exact: bool) -> None:
+        unknowns = 8 * n * (p + m)
+        method = _method(args, tier, unknowns) if exact else _largest_method(args, tier)
+        limit = (STRUCTURED_UNKNOWN_LIMITS if method == "structured" else UNKNOWN_LIMITS)[args.tier]
+        if unknowns > limit:
+            hint = ""
+            if method == "dense" and tier.floating:
+                hint = ("; --form printed needs the dense solver, so this size cannot be run as printed"
+                        if args.form == "printed" else "; --method structured goes further")
+            sizes = (f"A is {m}x{n}, B is {n}x{p}, so 8n(p+m) = {unknowns}" if exact else
+                     f"the matrices read so far make 8n(p+m) at least {unknowns}")
+            raise UsageError(f"problem too large for the {method} solver in the {args.tier} tier: {sizes} real "
+                             f"unknowns; the limit is {limit}{hint}")
+
+    A, B, C = _read_input(args.input, args.problem, check_sizes)
     try:
-        check_range({"A": A, "B": B, "C": C}, args.tier)
+        check_range({"A": A, "B": B, "C": C}, tier)
     except NotationError as error:
         raise UsageError(f"{args.input}: {_one_line(error)}") from None
     (m, n), (_, p) = A.shape, B.shape
     unknowns = 8 * n * (p + m)
+    check_sizes(m, n, p, True)
     method = _method(args, tier, unknowns)
-    limit = (STRUCTURED_UNKNOWN_LIMITS if method == "structured" else UNKNOWN_LIMITS)[args.tier]
-    if unknowns > limit:
-        hint = ""
-        if method == "dense" and tier.floating:
-            hint = ("; --form printed needs the dense solver, so this size cannot be run as printed"
-                    if args.form == "printed" else "; --method structured goes further")
-        raise UsageError(f"problem too large for the {method} solver in the {args.tier} tier: A is {m}x{n}, "
-                         f"B is {n}x{p}, so 8n(p+m) = {unknowns} real unknowns; the limit is {limit}{hint}")
+    if getattr(args, "maxiter", None) is not None and method != "structured":
+        raise UsageError(f"--maxiter limits the iterative solver (--method structured); this solve uses the "
+                         f"{method} solver, which is direct")
     exact_possible = unknowns <= UNKNOWN_LIMITS["exact"]
     if args.certify and not exact_possible:
         raise UsageError(f"--certify needs exact ranks, limited to {UNKNOWN_LIMITS['exact']} real unknowns; "
@@ -671,7 +762,8 @@ def run(args: argparse.Namespace) -> int:
     if tier.is_exact:
         solution = _solve(args.problem, A, B, C, args.form)
     else:
-        solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form, method)
+        solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form, method,
+                          getattr(args, "maxiter", None))
 
     consistent, basis, certificate = solution.consistent, solution.consistency_basis, solution.certificate
     if not tier.is_exact and (tier.certified or args.certify):
@@ -681,7 +773,10 @@ def run(args: argparse.Namespace) -> int:
         if solution.consistent != consistent:
             basis += f"; the {tier.describe()} test says {'consistent' if solution.consistent else 'inconsistent'}"
 
-    decimals = _Decimals(args.dps)
+    number, numbers = _number_format(tier, getattr(args, "digits", None))
+    state_of_solver = (_convergence(solution, getattr(solution, "details", None) or {},
+                                    lambda: _backward_error(solution.residual, A, B, C, solution.X, solution.Y))
+                       if method == "structured" else None)
     document: dict[str, Any] = {
         "schema": SOLUTION_SCHEMA,
         "problem": args.problem,
@@ -693,8 +788,8 @@ def run(args: argparse.Namespace) -> int:
         "consistency_basis": basis,
         "certificate": certificate,
         "method": method,
-        "X": solution.X.to_rows(str if tier.is_exact else decimals),
-        "Y": solution.Y.to_rows(str if tier.is_exact else decimals),
+        "X": solution.X.to_rows(number),
+        "Y": solution.Y.to_rows(number),
     }
     if tier.encloses:
         residual = _ball_residual(A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), solution.X, solution.Y)
@@ -702,14 +797,17 @@ def run(args: argparse.Namespace) -> int:
         document["Y_radius"] = tier.max_radius(solution.Y.data)
     else:
         residual = solution.residual
-    document["residual_FR"] = _number(residual, tier.is_exact, decimals)
+    document["residual_FR"] = number(to_fraction(residual))
     if tier.encloses:
         document["residual_FR_radius"] = float(residual.rad())
     document["residual_kind"] = "squared (exact tier)" if tier.is_exact else "norm"
+    document.update(_convergence_fields(method, state_of_solver))
+    document["numbers"] = numbers
     if method == "structured":
-        details = solution.details
+        details = getattr(solution, "details", None) or {}
         document["solver"] = {key: details[key] for key in
-                              ("strategy", "iterations", "converged", "stop_reason", "tolerance", "history")}
+                              ("strategy", "iterations", "converged", "stop_reason", "tolerance", "history")
+                              if key in details}
     if tier.is_exact:
         document["agreement"] = {"reference": None, "note": "the exact tier is the reference"}
     else:
@@ -717,8 +815,8 @@ def run(args: argparse.Namespace) -> int:
 
     _emit(document, args)
     if args.text:
-        digits = None if tier.is_exact else args.dps
-        sys.stdout.write(f"X = {format_dq_text(solution.X, digits)}\nY = {format_dq_text(solution.Y, digits)}\n")
+        sys.stdout.write(f"X = {format_dq_text(solution.X, number_format=number)}\n"
+                         f"Y = {format_dq_text(solution.Y, number_format=number)}\n")
 
     value = to_fraction(residual)
     if tier.is_exact:
@@ -737,13 +835,21 @@ def run(args: argparse.Namespace) -> int:
     else:
         agree = ""
     where = f"; written to {args.output}" if args.output is not None else ""
+    label = f"dqverify solve {args.problem} ({args.form}, {tier.describe()})"
+    if method == "structured" and not state_of_solver["converged"]:
+        return _not_converged(label, state_of_solver, shown, args)
     if method == "structured":
-        details = solution.details
-        where = (f"; structured, {details['iterations']} LSQR iterations"
-                 f"{'' if details['converged'] else ' (NOT converged: ' + details['stop_reason'] + ')'}") + where
-    print(f"dqverify solve {args.problem} ({args.form}, {tier.describe()}): {state} [{basis}]; {shown}{agree}{where}",
-          file=sys.stderr)
+        where = f"; structured, {state_of_solver['iterations']} LSQR iterations" + where
+    print(f"{label}: {state} [{basis}]; {shown}{agree}{where}", file=sys.stderr)
     return 0
+
+
+def _largest_method(args: argparse.Namespace, tier) -> str:
+    """The solver with the largest size limit that ``--method`` and ``--form`` allow in ``tier``."""
+    method = getattr(args, "method", "auto") or "auto"
+    if method == "dense" or not tier.floating or args.form == "printed":
+        return "dense"
+    return "structured"
 
 
 def _method(args: argparse.Namespace, tier, unknowns: int) -> str:
@@ -770,9 +876,21 @@ def _check_output(output: Path | None, source: Path | None = None) -> None:
     check_output_file(output)
 
 
-def _read_dqsys_input(path: Path, problem: str):
-    """(A, B, C, D) for the equations the file defines; None where a pair is absent."""
-    matrices = _read_matrices(path, problem)
+def _read_dqsys_input(path: Path, problem: str, check_sizes=None):
+    """(A, B, C, D) for the equations the file defines; None where a pair is absent.
+
+    ``check_sizes(n, k, exact)`` refuses an X of n x k over the limits while the input is read
+    (from the shapes known so far; a missing size counts as 1)."""
+
+    def check_shapes(shapes: dict) -> None:
+        if check_sizes is None:
+            return
+        A, B, C, D = (shapes.get(name) for name in "ABCD")
+        n = A[1] if A else (D[0] if D else 1)
+        k = B[1] if B else (C[0] if C else 1)
+        check_sizes(n, k, False)
+
+    matrices = _read_matrices(path, problem, check_shapes)
     present = {name: matrices.get(name) for name in "ABCD"}
     found = ", ".join(sorted(matrices)) or "none"
     for have, lack, equation in (("A", "B", "AX = B"), ("B", "A", "AX = B"), ("C", "D", "XC = D"),
@@ -917,10 +1035,27 @@ def _run_dqsys(args: argparse.Namespace) -> int:
                          f"and reports whether it solves the system (formula_agrees)")
     tier = _tier(args.tier, args.dps)
     method = _dqsys_method(args, tier)
+    if getattr(args, "maxiter", None) is not None and method != "structured":
+        raise UsageError(f"--maxiter limits the iterative solver (--method structured in float64 or mp); this "
+                         f"solve uses the {method if tier.floating else 'exact'} solver, which is direct")
     _check_output(args.output, args.input)
-    A, B, C, D = _read_dqsys_input(args.input, args.problem)
+    if tier.floating:
+        limit = (DQSYS_STRUCTURED_LIMITS if method == "structured" else DQSYS_DENSE_LIMITS)[args.tier]
+    else:
+        limit = MAX_UNKNOWNS
+
+    def check_sizes(n: int, k: int, exact: bool) -> None:
+        unknowns = 8 * n * k
+        if unknowns > limit:
+            hint = "; --method structured goes further" if tier.floating and method == "dense" else ""
+            sizes = f"X is {n}x{k}, so 8nk = {unknowns}" if exact else \
+                f"the matrices read so far make X at least {n}x{k}, so 8nk >= {unknowns}"
+            raise UsageError(f"problem too large for the {method if tier.floating else 'exact'} solver in the "
+                             f"{args.tier} tier: {sizes} real unknowns; the limit is {limit}{hint}")
+
+    A, B, C, D = _read_dqsys_input(args.input, args.problem, check_sizes)
     try:
-        check_range({name: M for name, M in zip("ABCD", (A, B, C, D)) if M is not None}, args.tier)
+        check_range({name: M for name, M in zip("ABCD", (A, B, C, D)) if M is not None}, tier)
         x_shape, equations = check_problem(A, B, C, D, eta, any_tier=True)
     except (NotationError, DQSysInputError) as error:
         raise UsageError(f"{args.input}: {_one_line(error)}") from None
@@ -928,22 +1063,14 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     unknowns = 8 * n * k
     if tier.is_exact:
         return _run_dqsys_exact(args, A, B, C, D, eta)
-    if tier.floating:
-        limits = DQSYS_STRUCTURED_LIMITS if method == "structured" else DQSYS_DENSE_LIMITS
-        limit = limits[args.tier]
-    else:
-        limit = MAX_UNKNOWNS
-    if unknowns > limit:
-        hint = "; --method structured goes further" if tier.floating and method == "dense" else ""
-        raise UsageError(f"problem too large for the {method if tier.floating else 'exact'} solver in the "
-                         f"{args.tier} tier: X is {n}x{k}, so 8nk = {unknowns} real unknowns; the limit is "
-                         f"{limit}{hint}")
+    check_sizes(n, k, True)
     if args.certify and unknowns > MAX_UNKNOWNS:
         raise UsageError(f"--certify needs exact ranks, limited to {MAX_UNKNOWNS} real unknowns; this problem has "
                          f"{unknowns}")
     paper = unknowns <= DQSYS_PAPER_ROUTE_LIMITS.get(args.tier, MAX_UNKNOWNS)
     try:
-        solution = solve_dqsys_numerically(A, B, C, D, tier=tier, eta=eta, method=method, paper_route=paper)
+        solution = solve_dqsys_numerically(A, B, C, D, tier=tier, eta=eta, method=method, paper_route=paper,
+                                           **({"maxiter": args.maxiter} if getattr(args, "maxiter", None) else {}))
     except ValueError as error:
         raise UsageError(f"{args.input}: {_one_line(error)}") from None
     except ArithmeticError as error:
@@ -951,8 +1078,10 @@ def _run_dqsys(args: argparse.Namespace) -> int:
                          f"many orders of magnitude: scale the problem, or use --tier exact") from None
     solution, agreement = _dqsys_agreement(args, solution, unknowns)
 
-    decimals = _Decimals(args.dps)
-    number = decimals
+    number, numbers = _number_format(tier, getattr(args, "digits", None))
+    iterative = solution.solver is not None
+    state_of_solver = (_convergence(solution, solution.solver, lambda: solution.backward_error)
+                       if iterative else None)
     document: dict[str, Any] = {
         "schema": SOLUTION_SCHEMA,
         "problem": args.problem,
@@ -979,7 +1108,7 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     if solution.consistent and solution.X_formula is not None and solution.X_source != "formula":
         document["X_formula"] = solution.X_formula.to_rows(number)
     residual = solution.residual_FR
-    document["residual_FR"] = _number(residual, False, decimals)
+    document["residual_FR"] = number(to_fraction(residual))
     document["residual_kind"] = "norm"
     document["backward_error"] = solution.backward_error
     if tier.encloses:
@@ -991,10 +1120,12 @@ def _run_dqsys(args: argparse.Namespace) -> int:
                                "injective", "rank_A0", "rank_C0", "singular_value_cutoff", "refinements")
                               if key in solution.solver}
     document["agreement"] = agreement
+    document.update(_convergence_fields("structured" if iterative else "dense", state_of_solver))
+    document["numbers"] = numbers
 
     _emit(document, args)
     if args.text:
-        sys.stdout.write(f"X = {format_dq_text(solution.X, args.dps)}\n")
+        sys.stdout.write(f"X = {format_dq_text(solution.X, number_format=number)}\n")
 
     value = to_fraction(residual)
     shown = (f"||r|| <= {_g(to_fraction(residual.upper()))}" if tier.encloses else f"||r|| = {_g(value)}")
@@ -1014,13 +1145,14 @@ def _run_dqsys(args: argparse.Namespace) -> int:
     else:
         agree = ""
     where = f"; written to {args.output}" if args.output is not None else ""
-    if solution.solver is not None:
+    label = f"dqverify solve {args.problem} ({', '.join(equations)}; {tier.describe()})"
+    if iterative and not state_of_solver["converged"]:
+        return _not_converged(label, state_of_solver, shown, args)
+    if iterative:
         details = solution.solver
         steps = (f"{details['refinements']} refinements, " if "refinements" in details else "")
-        where = (f"; structured, {steps}{details['iterations']} LSQR iterations"
-                 f"{'' if details['converged'] else ' (NOT converged: ' + details['stop_reason'] + ')'}") + where
-    print(f"dqverify solve {args.problem} ({', '.join(equations)}; {tier.describe()}): {state} "
-          f"[{solution.consistency_basis}]; {shown}{agree}{where}", file=sys.stderr)
+        where = f"; structured, {steps}{state_of_solver['iterations']} LSQR iterations" + where
+    print(f"{label}: {state} [{solution.consistency_basis}]; {shown}{agree}{where}", file=sys.stderr)
     return 0
 
 
@@ -1044,7 +1176,7 @@ def _run_dqsys_exact(args: argparse.Namespace, A, B, C, D, eta) -> int:
     except ValueError as error:
         raise UsageError(f"{args.input}: {_one_line(error)}") from None
 
-    decimals = _Decimals(args.dps)
+    number, numbers = _number_format(EXACT, getattr(args, "digits", None))
     document: dict[str, Any] = {
         "schema": SOLUTION_SCHEMA,
         "problem": args.problem,
@@ -1058,22 +1190,24 @@ def _run_dqsys_exact(args: argparse.Namespace, A, B, C, D, eta) -> int:
         "certificate": dict(solution.certificate),
         "solution_set_dimension": int(solution.solution_set_dimension),
         "method": "dense",
-        "X": solution.X.to_rows(str),
+        "X": solution.X.to_rows(number),
         "X_source": solution.X_source,
         "formula": solution.formula,
         "formula_agrees": bool(solution.formula_agrees),
         "paper_conditions": conditions,
         "paper_rank_conditions": rank_conditions,
         "agreement": {"reference": None, "note": "the exact tier is the reference"},
+        "converged": True,
+        "numbers": numbers,
     }
     if solution.X_formula is not None:
-        document["X_formula"] = solution.X_formula.to_rows(str)
+        document["X_formula"] = solution.X_formula.to_rows(number)
     if not solution.consistent:
-        document["residual_FR_squared"] = _number(solution.residual_FR_squared, True, decimals)
+        document["residual_FR_squared"] = number(to_fraction(solution.residual_FR_squared))
 
     _emit(document, args)
     if args.text:
-        sys.stdout.write(f"X = {format_dq_text(solution.X)}\n")
+        sys.stdout.write(f"X = {format_dq_text(solution.X, number_format=number)}\n")
 
     where = f"; written to {args.output}" if args.output is not None else ""
     cert = solution.certificate

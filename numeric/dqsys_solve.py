@@ -518,7 +518,8 @@ def solve_dqsys_tier(A: DQMatrix | None = None, B: DQMatrix | None = None, C: DQ
 
 
 def solve_dqsys_numerically(A=None, B=None, C=None, D=None, *, tier: Tier, eta: str | None = None,
-                            method: str = "structured", paper_route: bool = True) -> DQSysTierSolution:
+                            method: str = "structured", paper_route: bool = True,
+                            maxiter: int | None = None) -> DQSysTierSolution:
     """The first half of :func:`solve_dqsys_tier`, without the exact reference (except in the ball tier,
     whose answer *is* the exact one enclosed): consistency is the tier's numerical judgement.
     :func:`with_verdict` adds a reference computed later (the command line runs it within a budget)."""
@@ -566,7 +567,7 @@ def solve_dqsys_numerically(A=None, B=None, C=None, D=None, *, tier: Tier, eta: 
         formula_agrees = reference.formula_agrees if reference.consistent else None
     else:
         if method == "structured":
-            structured = solve_dqsys_structured(Ag, Bg, Cg, Dg, eta=eta)
+            structured = solve_dqsys_structured(Ag, Bg, Cg, Dg, eta=eta, maxiter=maxiter)   # LSQR limit
             X_ls, solver = structured.X, structured.details
         else:
             X_ls = _dense_minimal_norm(Ag, Bg, Cg, Dg, eta, x_shape)

@@ -204,6 +204,10 @@ class Tier:
     ``encloses``
         every value is a ball known to contain the true value (ball): compare by containment,
         report radii.
+
+    One number with them: ``magnitude_log2``, the largest ``|log2 |x||`` of a nonzero value the
+    tier holds without overflow to inf or underflow to 0 (float64 1022, the normal range), or
+    ``None`` when the exponent is unbounded (exact rationals, mpmath and arb exponents).
     """
 
     name: str = "?"
@@ -212,6 +216,7 @@ class Tier:
     floating: bool = False
     native: bool = False
     encloses: bool = False
+    magnitude_log2: int | None = None
 
     # --- identity: tiers are values ----------------------------------------------------------
     def _key(self) -> tuple:
@@ -360,6 +365,7 @@ class Float64Tier(Tier):
     name = "float64"
     floating = True
     native = True
+    magnitude_log2 = 1022          # normal doubles: 2**-1022 .. 2**1024 (exclusive)
 
     @property
     def dtype(self) -> Any:

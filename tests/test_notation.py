@@ -328,3 +328,83 @@ def test_huge_exponents_are_refused_quickly(text):
             parse_text(text)
         else:
             parse_quaternion(text)
+
+
+# --- check_range asks the tier (issue #14 / #15) --------------------------------------------------
+
+def test_check_range_asks_the_tier_for_its_range():
+    """float64 refuses what it cannot hold; exact, mp and ball hold every number the reader takes.
+    A tier of one's own with a narrower range is refused by its own number, not by a name."""
+    from dqverify.numeric import ball_tier, mp_tier
+    from dqverify.numeric.notation import RANGE_MARGIN_LOG2, check_range
+    from dqverify.numeric.tiers import Float64Tier
+
+    tiny, huge = F(1, 10**310), F(10**310)
+    for value in (tiny, huge, -huge):
+        M = {"A": DQMatrix.from_entries([[[0, 0, value, 0, 0, 0, 0, 0]]])}
+        with pytest.raises(NotationError, match=r"A\[1,1\] component 3: .* outside the float64 range"):
+            check_range(M, FLOAT64)
+        for tier in (EXACT, mp_tier(30), ball_tier(100)):
+            check_range(M, tier)
+    edge = 2 ** (FLOAT64.magnitude_log2 - RANGE_MARGIN_LOG2)               # 2**996 passes, 2**998 does not
+    check_range({"A": DQMatrix.from_entries([[[edge, F(1, edge), 0, 0, 0, 0, 0, 0]]])}, FLOAT64)
+    with pytest.raises(NotationError):
+        check_range({"A": DQMatrix.from_entries([[[4 * edge, 0, 0, 0, 0, 0, 0, 0]]])}, FLOAT64)
+
+    class Narrow(Float64Tier):                      # same name, another range: the number decides
+        magnitude_log2 = 60 + RANGE_MARGIN_LOG2
+
+    check_range({"B": DQMatrix.from_entries([[[2 ** 59, 0, 0, 0, 0, 0, 0, 0]]])}, Narrow())
+    with pytest.raises(NotationError, match=r"B\[1,1\] component 1"):
+        check_range({"B": DQMatrix.from_entries([[[2 ** 62, 0, 0, 0, 0, 0, 0, 0]]])}, Narrow())
+    assert EXACT.magnitude_log2 is None and mp_tier(20).magnitude_log2 is None
+
+
+# --- shapes while parsing (issue #19) -------------------------------------------------------------
+
+def test_json_shapes_prescan():
+    from dqverify.numeric.notation import json_shapes
+
+    entry = [0, "1/2", 0.5, 0, 0, 0, 0, "-3"]
+    document = {"schema": PROBLEM_SCHEMA, "matrices": {"A": [[entry] * 3] * 2, "B": [[entry]] * 4}}
+    assert json_shapes(json.dumps(document).encode()) == {"A": (2, 3), "B": (4, 1)}
+    assert json_shapes(b"[1, 2") is None                                   # not JSON: the parser says why
+    assert json_shapes(b'{"matrices": 3}') is None
+    assert json_shapes(b'{"matrices": {"A": []}}') is None
+    # larger than one scan chunk: the chunks are cut where no entry is split
+    from dqverify.numeric import notation
+    big = {"schema": PROBLEM_SCHEMA, "matrices": {"A": [[[1.25] * 8] * 300] * 300}}
+    raw = json.dumps(big).encode()
+    assert len(raw) > notation._SCAN_CHUNK and json_shapes(raw) == {"A": (300, 300)}
+
+
+def test_shapes_are_checked_before_numbers_are_read():
+    """The callback sees every shape before any number is converted: a bad number in the last
+    entry is never reached when the callback refuses (JSON with and without the pre-scan, text)."""
+    from dqverify.numeric.notation import parse_problem_bytes
+
+    seen = []
+
+    def refuse(shapes):
+        seen.append(dict(shapes))
+        if sum(r * c for r, c in shapes.values()) > 5:
+            raise NotationError(f"too many entries: {shapes}")
+
+    good = [1, 0, 0, 0, 0, 0, 0, 0]
+    document = {"schema": PROBLEM_SCHEMA, "matrices": {"A": [[good, good]], "B": [[good]] * 3 + [[good[:7] + ["x"]]]}}
+    with pytest.raises(NotationError, match="too many entries"):
+        parse_problem_bytes(json.dumps(document).encode(), "p.json", check_shapes=refuse)
+    assert seen[0] == {"A": (1, 2), "B": (4, 1)}                           # the pre-scan: all at once
+    seen.clear()
+    with pytest.raises(NotationError, match="too many entries"):          # without the pre-scan
+        parse_problem_json(document, check_shapes=refuse)
+    assert seen == [{"A": (1, 2)}, {"A": (1, 2), "B": (4, 1)}]
+    seen.clear()
+    text = "A = [ 1, 2 ; 3, 4 ]\nB = [ 1 ; 2 ] + [ 0 ; @ ] eps\n"
+    with pytest.raises(NotationError, match="too many entries"):
+        parse_text(text, check_shapes=refuse)
+    assert seen == [{"A": (2, 2)}, {"A": (2, 2), "B": (2, 1)}]
+    # within the limits, the same callback lets the numbers be read, and errors are as before
+    with pytest.raises(NotationError, match="cannot read quaternion"):
+        parse_text("A = [ 1 ; 2 ] + [ 0 ; @ ] eps\n", check_shapes=refuse)
+    assert parse_text("A = [ 1, 2 ]\n", check_shapes=refuse)["A"].shape == (1, 2)

@@ -478,3 +478,262 @@ def test_method_usage_errors(tmp_path, argv, words):
         run_solve(_parser().parse_args(["solve", argv[0], "--input", str(path), *argv[1:]]))
     for word in words:
         assert word in str(info.value)
+
+
+# --- issue #15: no silent non-convergence ---------------------------------------------------------
+
+#: Seed of the random float problems below (recorded so they can be replayed).
+FLOAT_SEED = 1515
+
+
+def _float_problem(tmp_path: Path, n: int, seed: int = FLOAT_SEED, name: str = "floats.json") -> Path:
+    rng = np.random.default_rng(seed)
+    matrices = {key: [[[repr(float(v)) for v in rng.standard_normal(8)] for _ in range(n)] for _ in range(n)]
+                for key in "ABC"}
+    path = tmp_path / name
+    path.write_text(json.dumps({"schema": "dqverify.problem/1", "matrices": matrices}))
+    return path
+
+
+def solve_code(*argv: str) -> tuple[int, dict | None, str]:
+    """Run ``solve`` in this process whatever its exit code: (code, solution JSON, stderr)."""
+    args = _parser().parse_args(["solve", *map(str, argv)])
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        code = run_solve(args)
+    if args.output is not None:
+        return code, json.loads(Path(args.output).read_text()), err.getvalue()
+    document, _ = json.JSONDecoder().raw_decode(out.getvalue())
+    return code, document, err.getvalue()
+
+
+def _residual_of(document: dict, path: Path) -> Fraction:
+    """||AX - YB - C||^2 over Q, of the written (decimal) X and Y: hand-written products."""
+    M = {name: entries(DQMatrix.from_entries(rows, EXACT))
+         for name, rows in json.loads(path.read_text())["matrices"].items()}
+    X, Y = fractions_of(document["X"]), fractions_of(document["Y"])
+    return squared_norm(dq_sub(dq_sub(dq_matmul(M["A"], X), dq_matmul(Y, M["B"])), M["C"]))
+
+
+def test_a_solve_that_does_not_converge_exits_1_and_keeps_its_json(tmp_path):
+    """--maxiter 1 stops LSQR short of its tolerance: exit 1, one line on stderr, and the JSON is
+    written (atomically, to --output) with converged false, the iterations and the residual."""
+    problem = _float_problem(tmp_path, 4)
+    target = tmp_path / "sol.json"
+    out = run_cli("axyb", "--input", problem, "--tier", "float64", "--method", "structured", "--maxiter", "1",
+                  "--reference", "none", "--output", target)
+    assert out.returncode == 1, out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "NOT converged" in out.stderr
+    assert "Traceback" not in out.stderr and "--maxiter" in out.stderr
+    document = json.loads(target.read_text())
+    assert document["converged"] is False and document["solver"]["converged"] is False
+    assert isinstance(document["iterations"], int) and document["iterations"] >= 1
+    assert document["convergence"]["tolerance"] > 0 and document["convergence"]["stop_reason"]
+    # the residual written is the residual of the written answer (recomputed here over Q), and it
+    # is far from the tolerance: the flag is not a formality
+    residual = _residual_of(document, problem)
+    assert abs(Fraction(document["residual_FR"]) ** 2 - residual) <= Fraction(1, 10**8) * (1 + residual)
+    assert residual > Fraction(1, 10**6)
+    assert not list(tmp_path.glob(".sol.json.*"))                   # no temporary left behind
+
+
+def test_a_converged_structured_solve_says_so_and_exits_0(tmp_path):
+    problem = _float_problem(tmp_path, 4)
+    code, document, err = solve_code("axyb", "--input", problem, "--tier", "float64", "--method", "structured",
+                                     "--reference", "none")
+    assert code == 0 and document["converged"] is True and document["iterations"] == document["solver"]["iterations"]
+    assert "convergence" not in document and len(err.strip().splitlines()) == 1
+    assert _residual_of(document, problem) < Fraction(1, 10**20)     # it does solve the (consistent) problem
+    code, dense, _ = solve_code("axyb", "--input", problem, "--tier", "float64", "--method", "dense",
+                                "--reference", "none")
+    assert code == 0 and dense["converged"] is True and "iterations" not in dense        # direct solver
+
+
+def test_without_a_solver_flag_convergence_is_computed_from_the_residual(tmp_path, monkeypatch):
+    """A structured solver that reports no ``converged`` flag: the command line compares the final
+    relative residual with the tolerance itself (and fails when it cannot establish convergence)."""
+    from dqverify.cli import solve as solve_module
+
+    problem = _float_problem(tmp_path, 3)
+    real = solve_module.solve_axyb_structured
+
+    def without_flag(*args, **kwargs):
+        solution = real(*args, **kwargs)
+        solution.details.pop("converged", None)
+        return solution
+
+    monkeypatch.setattr(solve_module, "solve_axyb_structured", without_flag)
+    code, document, _ = solve_code("axyb", "--input", problem, "--tier", "float64", "--method", "structured",
+                                   "--reference", "none")
+    assert code == 0 and document["converged"] is True
+    code, document, err = solve_code("axyb", "--input", problem, "--tier", "float64", "--method", "structured",
+                                     "--reference", "none", "--maxiter", "1")
+    assert code == 1 and document["converged"] is False and "NOT converged" in err
+    assert "computed here" in document["convergence"]["basis"]
+
+
+def test_convergence_rule_by_hand():
+    from dqverify.cli.solve import _convergence
+
+    class Bare:
+        pass
+
+    never = lambda: None                                              # noqa: E731
+    assert _convergence(Bare(), {"converged": True, "iterations": 3}, never)["converged"] is True
+    assert _convergence(Bare(), {"converged": False}, lambda: 0.0)["converged"] is False    # the flag decides
+    assert _convergence(Bare(), {"tolerance": 1e-14, "history": [1.0, 1e-15]}, never)["converged"] is True
+    assert _convergence(Bare(), {"tolerance": 1e-14, "history": [1.0, 1e-3]}, never)["converged"] is False
+    assert _convergence(Bare(), {"tolerance": 1e-14}, lambda: 1e-16)["converged"] is True
+    assert _convergence(Bare(), {}, never)["converged"] is False      # not established: not converged
+    flagged = Bare()
+    flagged.converged, flagged.iterations = False, 7                  # a solution attribute wins
+    state = _convergence(flagged, {"converged": True, "iterations": 2}, never)
+    assert state["converged"] is False and state["iterations"] == 7
+
+
+def test_maxiter_is_only_for_the_iterative_solver():
+    with pytest.raises(UsageError, match="--maxiter"):
+        solve_code("axyb", "--input", EX42, "--maxiter", "5")                      # exact: direct
+    with pytest.raises(UsageError, match="--maxiter"):
+        solve_code("axyb", "--input", EX42, "--tier", "float64", "--method", "dense", "--maxiter", "5")
+    for bad in ("0", "-3", "x"):
+        with pytest.raises(SystemExit), redirect_stderr(io.StringIO()):
+            _parser().parse_args(["solve", "axyb", "--input", str(EX42), "--maxiter", bad])
+
+
+# --- issue #15: honest output digits --------------------------------------------------------------
+
+def _significant(text: str) -> int:
+    mantissa = text.lstrip("-").split("e")[0].split("E")[0].replace(".", "").lstrip("0")
+    return len(mantissa.rstrip("0")) or 1
+
+
+def _numbers(document: dict) -> list[str]:
+    return [v for key in ("X", "Y") for row in document[key] for entry in row for v in entry]
+
+
+def test_float64_numbers_are_written_round_trip_with_at_most_17_digits(tmp_path):
+    """Each float64 number reads back as the same double: against the 40-digit decimal of the
+    same binary value (--digits 40), which rounds to that double, and as the shortest such text."""
+    problem = _float_problem(tmp_path, 3)
+    _, short, _ = solve_code("axyb", "--input", problem, "--tier", "float64", "--reference", "none")
+    _, long, _ = solve_code("axyb", "--input", problem, "--tier", "float64", "--reference", "none", "--digits", "40")
+    assert short["numbers"] == {"format": "decimal", "significant_digits": 17, "round_trip": True,
+                                "rule": short["numbers"]["rule"]}
+    assert long["numbers"]["significant_digits"] == 40 and long["numbers"]["round_trip"] is False
+    texts, exact = _numbers(short), _numbers(long)
+    assert len(texts) == 2 * 9 * 8
+    for text, value in zip(texts, exact):
+        assert float(text) == float(value)                    # the same double
+        assert text == "0" or text == repr(float(text))       # and its shortest round-trip text
+        assert _significant(text) <= 17
+    assert float(short["residual_FR"]) == float(long["residual_FR"])
+    assert max(_significant(v) for v in exact) > 17            # the 40 digits were really written
+    # the JSON is no longer padded to 50 digits
+    assert len(json.dumps(short)) < 0.6 * len(json.dumps(long))
+
+
+def test_mp_ball_and_exact_numbers_follow_their_tier_and_digits_overrides():
+    _, mp, _ = solve_code("axyb", "--input", EX42, "--tier", "mp", "--dps", "30", "--reference", "none")
+    assert mp["numbers"]["significant_digits"] == 30 and max(map(_significant, _numbers(mp))) <= 30
+    assert max(map(_significant, _numbers(mp))) >= 25
+    _, ball, _ = solve_code("axyb", "--input", EX42, "--tier", "ball", "--dps", "20", "--reference", "none")
+    assert ball["numbers"]["significant_digits"] == 23                  # floor(77 log10 2)
+    assert max(map(_significant, _numbers(ball))) <= 23
+    _, exact, _ = solve_code("axyb", "--input", EX42)
+    assert exact["numbers"]["format"] == "exact rational" and any("/" in v for v in _numbers(exact))
+    _, rounded, _ = solve_code("axyb", "--input", EX42, "--digits", "6")
+    assert rounded["numbers"]["significant_digits"] == 6 and not any("/" in v for v in _numbers(rounded))
+    assert max(map(_significant, _numbers(rounded))) <= 6
+    for a, b in zip(_numbers(rounded), _numbers(exact)):
+        assert abs(Fraction(a) - Fraction(b)) <= Fraction(1, 10**5) * max(1, abs(Fraction(b)))
+    _, f64, _ = solve_code("axyb", "--input", EX42, "--tier", "float64", "--digits", "8", "--reference", "none")
+    assert max(map(_significant, _numbers(f64))) <= 8
+
+
+def test_text_output_uses_the_same_numbers(tmp_path):
+    problem = _float_problem(tmp_path, 2)
+    args = _parser().parse_args(["solve", "axyb", "--input", str(problem), "--tier", "float64", "--reference",
+                                 "none", "--text"])
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        assert run_solve(args) == 0
+    document, end = json.JSONDecoder().raw_decode(out.getvalue())
+    back = parse_text(out.getvalue()[end:])
+    assert entries(back["X"]) == fractions_of(document["X"]) and entries(back["Y"]) == fractions_of(document["Y"])
+
+
+def test_help_teaches_digits_maxiter_and_exit_1():
+    out = run_cli("--help")
+    for word in ("--digits", "--maxiter", "round-trip", "17 significant", "converged", "1 the iterative solver"):
+        assert word in out.stdout, word
+
+
+# --- issue #19: shapes checked while parsing -------------------------------------------------------
+
+def _zeros_json(path: Path, shapes: dict, last: str = "0") -> Path:
+    """A problem JSON of zero matrices written fast as text; the very last number is ``last``."""
+    entry = "[0,0,0,0,0,0,0,0]"
+    parts = []
+    for name, (m, n) in shapes.items():
+        row = "[" + ",".join([entry] * n) + "]"
+        parts.append(f'"{name}": [' + ",".join([row] * m) + "]")
+    text = '{"schema": "dqverify.problem/1", "matrices": {' + ", ".join(parts) + "}}"
+    path.write_text(text[: text.rindex("0")] + last + text[text.rindex("0") + 1:])
+    return path
+
+
+def test_over_limit_shapes_are_refused_before_the_numbers_are_read(tmp_path):
+    """The size error comes first although the last number is unreadable: the numbers were never
+    read.  JSON (pre-scan) and the papers' notation (after splitting) alike."""
+    path = _zeros_json(tmp_path / "big.json", {"A": (12, 12), "B": (12, 12), "C": (12, 12)}, last='"x"')
+    with pytest.raises(UsageError, match=r"8n\(p\+m\) = 2304 real unknowns; the limit is 2000"):
+        solve_code("axyb", "--input", path)
+    small = _zeros_json(tmp_path / "small.json", {"A": (2, 2), "B": (2, 2), "C": (2, 2)}, last='"x"')
+    with pytest.raises(UsageError, match="not an exact decimal"):              # the control: it is read
+        solve_code("axyb", "--input", small)
+    block = "[ " + " ; ".join([", ".join(["1"] * 12)] * 12) + " ]"
+    text = tmp_path / "big.txt"
+    text.write_text(f"A = {block}\nB = {block}\nC = {block[:-2]}, @@ ]\n")
+    with pytest.raises(UsageError, match="2304 real unknowns"):
+        solve_code("axyb", "--input", text)
+    # A alone (its numbers unreadable) already exceeds the limit in the text notation
+    text.write_text("A = [ " + " ; ".join([", ".join(["@"] * 30)] * 30) + " ]\nB = [1]\nC = [1]\n")
+    with pytest.raises(UsageError, match="at least"):
+        solve_code("axyb", "--input", text)
+
+
+def test_the_entry_cap_applies_to_every_matrix_of_the_input(tmp_path, monkeypatch):
+    from dqverify.cli import solve as solve_module
+
+    monkeypatch.setattr(solve_module, "MAX_INPUT_ENTRIES", 10)
+    path = _zeros_json(tmp_path / "extra.json", {"A": (1, 1), "B": (1, 1), "C": (1, 1), "Z": (3, 4)})
+    with pytest.raises(UsageError, match="hold 15 entries .* at most 10"):
+        solve_code("axyb", "--input", path)
+
+
+def test_a_large_over_limit_file_is_refused_quickly_and_in_little_memory(tmp_path):
+    """An 8.6 MB problem JSON (480,000 entries, n = 400) for the exact tier: refused from the
+    pre-scan.  Parsing it in full, as before, took more than 2 GB; the child's peak memory is
+    measured here (ru_maxrss of the child alone, through a wrapper process)."""
+    path = _zeros_json(tmp_path / "n400.json", {"A": (400, 400), "B": (400, 400), "C": (400, 400)})
+    wrapper = ("import resource, subprocess, sys\n"
+               "r = subprocess.run([sys.executable, '-m', 'dqverify', 'solve', 'axyb', '--input', sys.argv[1]],"
+               " capture_output=True, text=True)\n"
+               "print(r.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+               "sys.stderr.write(r.stderr)\n")
+    out = subprocess.run([sys.executable, "-c", wrapper, str(path)], capture_output=True, text=True, timeout=300,
+                         cwd=ROOT)
+    code, peak_kb = map(int, out.stdout.split())
+    assert code == 2 and "too large" in out.stderr and len(out.stderr.strip().splitlines()) == 1
+    assert peak_kb < 700_000, peak_kb                              # about 200 MB, of which ~150 MB is imports
+
+
+def test_an_input_over_the_byte_cap_is_refused_before_parsing(tmp_path):
+    from dqverify.cli.files import MAX_INPUT_BYTES
+
+    path = tmp_path / "huge.json"
+    with open(path, "wb") as handle:                               # sparse: no disk is written
+        handle.truncate(MAX_INPUT_BYTES + 1)
+    with pytest.raises(UsageError, match="larger than 64 MiB"):
+        solve_code("axyb", "--input", path)

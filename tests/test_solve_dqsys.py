@@ -549,3 +549,58 @@ def test_bad_input_raises_usage_error_in_process(tmp_path, case):
 def test_axyb_refuses_eta():
     with pytest.raises(UsageError, match="--eta"):
         run_solve(_parser().parse_args(["solve", "axyb", "--eta", "i", "--input", str(EX41)]))
+
+
+# --- issue #15: no silent non-convergence; honest digits; issue #19: shapes while reading ---------
+
+#: Seed of the random float dqsys problem below.
+DQSYS_FLOAT_SEED = 1519
+
+
+def _float_dqsys(tmp_path: Path, n: int = 4) -> Path:
+    import numpy as np
+
+    rng = np.random.default_rng(DQSYS_FLOAT_SEED)
+    mats = {name: [[[repr(float(v)) for v in rng.standard_normal(8)] for _ in range(n)] for _ in range(n)]
+            for name in "ABCD"}
+    return _write(tmp_path / "dqsys-floats.json", json.dumps({"schema": "dqverify.problem/1", "matrices": mats}))
+
+
+def test_dqsys_structured_solve_that_does_not_converge_exits_1(tmp_path):
+    """A random (inconsistent) AX = B, XC = D with --maxiter 1: exit 1, one line, converged false in
+    the JSON that is still written; without --maxiter the same solve converges and exits 0."""
+    problem = _float_dqsys(tmp_path)
+    target = tmp_path / "x.json"
+    out = run_cli("dqsys", "--input", problem, "--tier", "float64", "--method", "structured", "--maxiter", "1",
+                  "--reference", "none", "--output", target)
+    assert out.returncode == 1, out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "NOT converged" in out.stderr
+    document = json.loads(target.read_text())
+    assert document["converged"] is False and document["solver"]["converged"] is False
+    assert document["iterations"] >= 1 and document["X"]
+    out = run_cli("dqsys", "--input", problem, "--tier", "float64", "--method", "structured", "--reference", "none",
+                  "--output", target)
+    assert out.returncode == 0, out.stderr
+    document = json.loads(target.read_text())
+    assert document["converged"] is True and "NOT converged" not in out.stderr
+
+
+def test_dqsys_numbers_follow_the_tier(tmp_path):
+    document, _, _ = solve_inprocess("dqsys", "--input", EX41)
+    assert document["numbers"]["format"] == "exact rational" and document["converged"] is True
+    document, _, _ = solve_inprocess("dqsys", "--input", _float_dqsys(tmp_path, 2), "--tier", "float64",
+                                     "--reference", "none")
+    values = [v for row in document["X"] for entry in row for v in entry]
+    assert document["numbers"]["round_trip"] is True
+    assert all(v == "0" or v == repr(float(v)) for v in values)
+    document, _, _ = solve_inprocess("dqsys", "--input", EX41, "--digits", "4")
+    assert all("/" not in v for row in document["X"] for entry in row for v in entry)
+
+
+def test_dqsys_over_limit_shapes_are_refused_while_reading(tmp_path):
+    """X would be 30 x 30 (7200 unknowns > 600 exact): refused from the shapes, although a number is bad."""
+    one = ", ".join(["1"] * 30)
+    block = "[ " + " ; ".join([one] * 29 + [one[:-1] + "@"]) + " ]"
+    path = _write(tmp_path / "big.txt", f"A = {block}\nB = {block}\n")
+    with pytest.raises(UsageError, match="7200 real unknowns; the limit is 600"):
+        solve_inprocess("dqsys", "--input", path)

@@ -309,3 +309,65 @@ def test_rank_with_reduced_columns_is_the_rank():
             M[:, 2] = 0                                            # a zero column
         exact = EXACT.asarray(M.astype(object))
         assert EXACT.rank(exact) == flint.fmpq_mat(int(rows), int(cols), [int(v) for v in M.ravel()]).rank()
+
+
+# --- the one budget helper (cli/budget.py), shared by solve and check --replay ----------------------
+
+def test_budget_helper_runs_in_a_child_and_returns_its_value():
+    import os
+
+    from dqverify.cli.budget import run_within_budget
+
+    parent = os.getpid()
+    status, value = run_within_budget(lambda progress: os.getpid(), 60)
+    assert status == "ok" and value != parent                        # computed in a forked child
+    assert run_within_budget(lambda progress: os.getpid(), 0) == ("ok", parent)      # 0: in this process
+
+
+def test_budget_helper_timeout_kills_the_child_and_reports_the_last_progress():
+    import os
+    import time
+
+    from dqverify.cli.budget import run_within_budget
+
+    def slow(progress):
+        progress(str(os.getpid()))
+        time.sleep(60)
+        return "never"
+
+    status, last = run_within_budget(slow, 0.5)
+    assert status == "timeout" and last.isdigit()
+    with pytest.raises(ProcessLookupError):                           # killed and reaped
+        os.kill(int(last), 0)
+
+
+def test_budget_helper_errors_are_one_line():
+    import os
+
+    from dqverify.cli.budget import run_within_budget
+
+    def fails(progress):
+        raise ValueError("bad\nthing")
+
+    assert run_within_budget(fails, 60) == ("error", "ValueError: bad thing")
+    assert run_within_budget(fails, 0) == ("error", "ValueError: bad thing")
+    status, message = run_within_budget(lambda progress: os._exit(3), 60)
+    assert status == "error" and "exit code 3" in message
+    with pytest.raises(KeyError):                                     # in process, only `errors` are caught
+        run_within_budget(lambda progress: {}["x"], 0)
+
+
+def test_budget_helper_relays_progress_lines(capsys):
+    from dqverify.cli.budget import run_within_budget
+
+    def chatty(progress):
+        progress("half way")
+        return 1
+
+    line = lambda text, elapsed: f"progress: {text}"                 # noqa: E731
+    assert run_within_budget(chatty, 60, line=line, progress_after=0.0) == ("ok", 1)
+    assert "progress: half way" in capsys.readouterr().err
+    assert run_within_budget(chatty, 60, line=line, progress_after=30.0) == ("ok", 1)
+    assert "progress" not in capsys.readouterr().err                  # quick: nothing said
+    assert run_within_budget(chatty, 60) == ("ok", 1)                 # no line: nothing relayed
+    assert capsys.readouterr().err == ""

@@ -12,11 +12,12 @@ TIER_IDS = [t.describe() for t in TIERS]
 
 
 def tolerance(tier, scale: float = 1.0) -> Fraction:
-    if tier.name == "float64":
-        return Fraction(1, 10**9) * Fraction(scale)
-    if tier.name == "mp":
-        return Fraction(1, 10 ** (tier.dps - 8)) * Fraction(scale)
-    return Fraction(0)
+    """The error a rounding tier's answer may carry against exact: 8 fewer digits than the tier
+    holds (float64: 17 - 8 = 9, so 1e-9; mp at 40 digits: 1e-32); 0 for exact and ball answers,
+    which are compared exactly or by containment."""
+    if tier.is_exact or tier.encloses:
+        return Fraction(0)
+    return Fraction(1, 10 ** (int(tier.digits) - 8)) * Fraction(scale)
 
 
 def assert_matches_exact(tier, values: np.ndarray, exact: np.ndarray, scale: float = 1.0) -> None:
@@ -24,9 +25,9 @@ def assert_matches_exact(tier, values: np.ndarray, exact: np.ndarray, scale: flo
     assert values.shape == exact.shape
     for got, want in zip(values.flat, exact.flat):
         want = to_fraction(want)
-        if tier.name == "exact":
+        if tier.is_exact:
             assert to_fraction(got) == want
-        elif tier.name == "ball":
+        elif tier.encloses:
             # exact containment test: |mid - want| <= rad, all in rationals
             assert abs(to_fraction(got) - want) <= to_fraction(got.rad()), (got, want)
         else:
