@@ -103,7 +103,10 @@ TIERS = ("exact", "ball", "mp", "float64")
 UNKNOWN_LIMITS = {"exact": 2000, "ball": 2000, "mp": 1200, "float64": 20000}
 #: The structured solver never forms [U V]: its limits are far larger (n = 256 square is 1,048,576).
 STRUCTURED_UNKNOWN_LIMITS = {"mp": 20000, "float64": 4_200_000}
-METHODS = ("auto", "structured", "dense")
+METHODS = ("auto", "structured", "dense", "refined")
+#: ``--method refined`` (mp and ball tiers): mixed-precision refinement of float64 structured solves
+#: (numeric/refine.py, issue #15); its size limit in real unknowns 8n(p + m) (n = 128 square: 262144).
+REFINED_UNKNOWN_LIMITS = {"mp": 270_000, "ball": 270_000}
 #: ``--method auto`` picks the structured solver from this many real unknowns 8n(p + m) on.
 #: Measured on the 2-core reference machine (float64, medians of 5): dense 1.7 ms vs structured
 #: 6.3 ms at n = 3 (144 unknowns), 15.6 ms vs 5.9 ms at n = 4 (256).  mp (50 digits): structured
@@ -220,6 +223,8 @@ examples:
   dqverify solve axyb --input problem.json --tier float64 --certify --form printed
   dqverify solve axyb --input big.json --tier float64 --method structured --output sol.json
   dqverify solve axyb --input big.json --tier float64 --method structured --maxiter 200 --digits 8
+  dqverify solve axyb --input big.json --tier mp --dps 50 --method refined --output sol50.json
+  dqverify solve axyb --input big.json --tier ball --dps 40 --method refined --output enclosure.json
   dqverify solve axyb --input floats.json --tier float64 --reference exact --reference-budget 120
   dqverify solve dqsys --input examples/dqsys-ex4.1.txt
   dqverify solve dqsys-eta --eta j --input problem.json --text
@@ -259,7 +264,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                             "holds them: float64 the shortest round-trip decimal (at most 17 digits), mp --dps, "
                             "ball its precision's digits, exact the exact rationals")
     solve.add_argument("--maxiter", type=_maxiter, default=None, metavar="N",
-                       help="--method structured: at most N LSQR iterations (default: the solver's own). A "
+                       help="--method structured: at most N LSQR iterations; --method refined: at most N refinement "
+                            "steps (default: the solver's own). A "
                             "solve that stops short of its tolerance exits 1 and writes \"converged\": false")
     solve.add_argument("--form", choices=("corrected", "printed"), default=None,
                        help="axyb problems: corrected formulas (default) or the paper's printed ones")
@@ -272,7 +278,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                             "coordinates + LSQR, O(n^3) per step, for large n); 'dense' is the paper's "
                             "pseudoinverse of [U V] (O(n^6)); 'auto' (default) picks structured from "
                             "8n(p+m) >= 256 real unknowns in float64 (2304 for axyb-hermitian) and always in mp. "
-                            "Exact and ball tiers always solve densely with flint")
+                            "'refined' (mp and ball tiers, issue #15) computes --dps correct digits from float64 "
+                            "structured solves corrected by exact residuals, up to n = 128; in the ball tier it "
+                            "also certifies an enclosure (square invertible A_st or B_st, or small Hermitian "
+                            "problems) and refuses when it cannot. Otherwise exact and ball solve densely with flint")
     solve.add_argument("--certify", action="store_true",
                        help="float64/mp: also compute the exact rank certificate (exact and ball always do)")
     solve.add_argument("--reference", choices=REFERENCES, default="auto",
@@ -537,12 +546,13 @@ def _convergence(solution, details: dict, relative_residual) -> dict:
     else:
         converged, basis = False, "not established: the solver reports neither a flag nor a residual and a tolerance"
     return {"converged": converged, "iterations": iterations, "stop_reason": details.get("stop_reason"),
-            "tolerance": tolerance, "final_relative_residual": final, "basis": basis}
+            "tolerance": tolerance, "final_relative_residual": final, "basis": basis,
+            "refined": bool(details.get("refined"))}
 
 
 def _convergence_fields(method: str, state: dict | None) -> dict:
     """The ``converged`` (and ``iterations``) fields of the solution JSON."""
-    if method != "structured" or state is None:
+    if method not in ("structured", "refined") or state is None:
         return {"converged": True}
     out: dict[str, Any] = {"converged": bool(state["converged"])}
     if state["iterations"] is not None:
@@ -562,8 +572,10 @@ def _not_converged(label: str, state: dict, shown: str, args) -> int:
     against = (f"; relative residual {final:.3g} against the tolerance {float(state['tolerance']):.3g}"
                if final is not None and state["tolerance"] is not None else "")
     where = f"written to {args.output}" if args.output is not None else "written to stdout"
-    print(f"{label}: NOT converged: the structured solver stopped {steps}{why}{against}; {shown}; the answer is "
-          f"not to be trusted (JSON {where} with \"converged\": false); raise --maxiter or use --method dense",
+    solver, remedy = (("the refinement", "raise --dps or use --tier exact") if state.get("refined") else
+                      ("the structured solver", "raise --maxiter or use --method dense"))
+    print(f"{label}: NOT converged: {solver} stopped {steps}{why}{against}; {shown}; the answer is "
+          f"not to be trusted (JSON {where} with \"converged\": false); {remedy}",
           file=sys.stderr)
     return 1
 
@@ -574,6 +586,53 @@ def _ball_residual(A, B, C, X, Y):
 
 
 # --- solving -------------------------------------------------------------------------------------
+
+class _Refined:
+    """A :class:`numeric.refine.RefinedAXYB` seen as a solution of this command: X, Y in the tier
+    (the ball tier: the certified enclosure), the residual, consistency and convergence."""
+
+    def __init__(self, result, tier, C):
+        self.result = result
+        if tier.encloses:
+            if result.enclosure is None:
+                raise UsageError(f"the ball tier found no certified enclosure of the refined solution: "
+                                 f"{result.enclosure_reason}; use --tier mp (not certified) or --tier exact")
+            self.X, self.Y = result.enclosure.X, result.enclosure.Y
+        else:
+            self.X, self.Y = result.X, result.Y
+        self.residual = result.residual
+        scale = max(1.0, math.sqrt(float(to_fraction(C.norm_squared()))))
+        cut = 10.0 ** -(result.digits // 2)
+        self.consistent = result.residual <= cut * scale
+        self.consistency_basis = (f"numerical judgement: the exact residual of the refined answer, {result.residual:.3g}, "
+                                  f"is {'at most' if self.consistent else 'above'} 1e-{result.digits // 2} x max(1, ||C||)")
+        self.certificate = None
+        self.converged = result.converged
+        self.iterations = result.iterations
+        self.details = {"converged": result.converged, "iterations": result.iterations, "stop_reason": result.reason,
+                        "tolerance": 10.0 ** -result.digits, "history": list(result.history), "refined": True}
+        self.record = {"method": result.method, "digits": result.digits,
+                       "digits_estimate": (result.digits_estimate if math.isfinite(result.digits_estimate)
+                                           else float(result.digits)),
+                       "steps": result.iterations, "inner_iterations": list(result.inner_iterations),
+                       "relative_gradient": result.gradient, "reason": result.reason,
+                       "seconds": round(result.seconds, 3)}
+        if tier.encloses:
+            self.record["enclosure"] = {"radius": result.enclosure.radius, "method": result.enclosure.method}
+
+
+def _solve_refined(problem: str, A, B, C, tier, dps: int, max_steps: int | None = None) -> _Refined:
+    """``--method refined``: numeric.refine.refine_axyb to ``dps`` digits (issue #15), at most
+    ``max_steps`` refinement steps (``--maxiter``); the ball tier also asks for the certified enclosure."""
+    from dqverify.numeric.refine import refine_axyb
+
+    try:
+        result = refine_axyb(A, B, C, hermitian=problem == "axyb-hermitian", digits=dps, enclose=tier.encloses,
+                             max_steps=max_steps)
+    except ValueError as error:
+        raise UsageError(_one_line(error)) from None
+    return _Refined(result, tier, C)
+
 
 def _solve(problem: str, A, B, C, form: str, method: str = "dense", maxiter: int | None = None):
 
@@ -731,7 +790,8 @@ def run(args: argparse.Namespace) -> int:
     def check_sizes(m: int, n: int, p: int, exact: bool) -> None:
         unknowns = 8 * n * (p + m)
         method = _method(args, tier, unknowns) if exact else _largest_method(args, tier)
-        limit = (STRUCTURED_UNKNOWN_LIMITS if method == "structured" else UNKNOWN_LIMITS)[args.tier]
+        limit = {"structured": STRUCTURED_UNKNOWN_LIMITS, "refined": REFINED_UNKNOWN_LIMITS}.get(
+            method, UNKNOWN_LIMITS)[args.tier]
         if unknowns > limit:
             hint = ""
             if method == "dense" and tier.floating:
@@ -751,8 +811,8 @@ def run(args: argparse.Namespace) -> int:
     unknowns = 8 * n * (p + m)
     check_sizes(m, n, p, True)
     method = _method(args, tier, unknowns)
-    if getattr(args, "maxiter", None) is not None and method != "structured":
-        raise UsageError(f"--maxiter limits the iterative solver (--method structured); this solve uses the "
+    if getattr(args, "maxiter", None) is not None and method not in ("structured", "refined"):
+        raise UsageError(f"--maxiter limits the iterative solvers (--method structured or refined); this solve uses the "
                          f"{method} solver, which is direct")
     exact_possible = unknowns <= UNKNOWN_LIMITS["exact"]
     if args.certify and not exact_possible:
@@ -761,12 +821,15 @@ def run(args: argparse.Namespace) -> int:
 
     if tier.is_exact:
         solution = _solve(args.problem, A, B, C, args.form)
+    elif method == "refined":
+        solution = _solve_refined(args.problem, A, B, C, tier, args.dps, getattr(args, "maxiter", None))
+        tier = solution.X.tier          # ball: the enclosure's own precision
     else:
         solution = _solve(args.problem, A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), args.form, method,
                           getattr(args, "maxiter", None))
 
     consistent, basis, certificate = solution.consistent, solution.consistency_basis, solution.certificate
-    if not tier.is_exact and (tier.certified or args.certify):
+    if not tier.is_exact and (args.certify or (tier.certified and exact_possible)):
         certificate = axyb_certificate(A, B, C, hermitian=args.problem == "axyb-hermitian", form=args.form)
         consistent = certificate["consistent"]
         basis = "exact ranks over Q of the input as given (exact rank certificate)"
@@ -774,9 +837,10 @@ def run(args: argparse.Namespace) -> int:
             basis += f"; the {tier.describe()} test says {'consistent' if solution.consistent else 'inconsistent'}"
 
     number, numbers = _number_format(tier, getattr(args, "digits", None))
+    iterative = method in ("structured", "refined")
     state_of_solver = (_convergence(solution, getattr(solution, "details", None) or {},
                                     lambda: _backward_error(solution.residual, A, B, C, solution.X, solution.Y))
-                       if method == "structured" else None)
+                       if iterative else None)
     document: dict[str, Any] = {
         "schema": SOLUTION_SCHEMA,
         "problem": args.problem,
@@ -803,6 +867,8 @@ def run(args: argparse.Namespace) -> int:
     document["residual_kind"] = "squared (exact tier)" if tier.is_exact else "norm"
     document.update(_convergence_fields(method, state_of_solver))
     document["numbers"] = numbers
+    if method == "refined":
+        document["refinement"] = solution.record
     if method == "structured":
         details = getattr(solution, "details", None) or {}
         document["solver"] = {key: details[key] for key in
@@ -836,10 +902,13 @@ def run(args: argparse.Namespace) -> int:
         agree = ""
     where = f"; written to {args.output}" if args.output is not None else ""
     label = f"dqverify solve {args.problem} ({args.form}, {tier.describe()})"
-    if method == "structured" and not state_of_solver["converged"]:
+    if iterative and not state_of_solver["converged"]:
         return _not_converged(label, state_of_solver, shown, args)
     if method == "structured":
         where = f"; structured, {state_of_solver['iterations']} LSQR iterations" + where
+    if method == "refined":
+        where = (f"; refined in {state_of_solver['iterations']} steps to about "
+                 f"{min(solution.record['digits_estimate'], args.dps):.0f} digits" + where)
     print(f"{label}: {state} [{basis}]; {shown}{agree}{where}", file=sys.stderr)
     return 0
 
@@ -847,6 +916,8 @@ def run(args: argparse.Namespace) -> int:
 def _largest_method(args: argparse.Namespace, tier) -> str:
     """The solver with the largest size limit that ``--method`` and ``--form`` allow in ``tier``."""
     method = getattr(args, "method", "auto") or "auto"
+    if method == "refined" and not tier.is_exact and not tier.native:
+        return "refined"
     if method == "dense" or not tier.floating or args.form == "printed":
         return "dense"
     return "structured"
@@ -856,6 +927,14 @@ def _method(args: argparse.Namespace, tier, unknowns: int) -> str:
     """The solver ``--method`` asks for, resolved (auto) and checked against tier and form."""
     method = getattr(args, "method", "auto") or "auto"
     iterative = tier.floating
+    if method == "refined":
+        if tier.is_exact or tier.native:
+            raise UsageError(f"--method refined computes --dps digits from float64 solves, in the mp tier (or the "
+                             f"ball tier, certified); the {args.tier} tier "
+                             + ("is exact already: drop --method" if tier.is_exact else "is float64 itself: use --tier mp"))
+        if args.form == "printed":
+            raise UsageError("--form printed evaluates the paper's dense formula; it needs --method dense")
+        return method
     if method == "structured":
         if not iterative:
             raise UsageError(f"--method structured is iterative (float64 or mp); the {args.tier} tier solves "

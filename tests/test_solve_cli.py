@@ -737,3 +737,87 @@ def test_an_input_over_the_byte_cap_is_refused_before_parsing(tmp_path):
         handle.truncate(MAX_INPUT_BYTES + 1)
     with pytest.raises(UsageError, match="larger than 64 MiB"):
         solve_code("axyb", "--input", path)
+
+
+# --- --method refined (issue #15): mixed-precision refinement, certified in the ball tier ----------
+
+#: Seed of the full-rank instance of the refined-method tests.
+REFINED_SEED = 15
+
+
+@pytest.fixture(scope="module")
+def full_rank(tmp_path_factory):
+    rng = np.random.default_rng(REFINED_SEED)
+    matrices = {"A": _random_dq(rng, 2, 2), "B": _random_dq(rng, 2, 2), "C": _random_dq(rng, 2, 2)}
+    path = problem_json(tmp_path_factory.mktemp("fr") / "problem.json", matrices, "axyb")
+    return path, matrices, _sympy_min_norm(matrices)
+
+
+def _fractions_of_decimals(rows) -> list:
+    return [[[Fraction(v) for v in entry] for entry in row] for row in rows]
+
+
+def test_refined_mp_reaches_the_requested_digits_on_a_rank_deficient_instance(rank_deficient, tmp_path):
+    path, matrices = rank_deficient
+    document, _, err = solve_inprocess("axyb", "--input", path, "--tier", "mp", "--dps", "40",
+                                       "--method", "refined", "--output", tmp_path / "s.json")
+    assert document["method"] == "refined" and document["converged"] is True
+    z = _sympy_min_norm(matrices)                       # SymPy's pinv of the brute-force matrix
+    approx = _unknown_vector(_fractions_of_decimals(document["X"]), _fractions_of_decimals(document["Y"]))
+    assert max(abs(a - b) for a, b in zip(approx, z)) < Fraction(1, 10 ** 38)
+    assert document["refinement"]["digits"] == 40 and "refined in" in err
+
+
+def test_refined_ball_encloses_the_exact_solution(full_rank, tmp_path):
+    path, _, z = full_rank
+    document, _, _ = solve_inprocess("axyb", "--input", path, "--tier", "ball", "--dps", "40",
+                                     "--method", "refined", "--output", tmp_path / "s.json")
+    mid = _unknown_vector(_fractions_of_decimals(document["X"]), _fractions_of_decimals(document["Y"]))
+    radius = Fraction(max(document["X_radius"], document["Y_radius"]))
+    assert 0 < radius < Fraction(1, 10 ** 35)
+    # the midpoints are written to the ball's digits, so allow one unit of the last written digit
+    digits = len(document["X"][0][0][0].lstrip("-0.")) or 1
+    assert all(abs(a - b) <= radius + Fraction(1, 10 ** (digits - 2)) for a, b in zip(mid, z))
+    assert "enclosure" in document["refinement"]
+    # a midpoint moved by 10 radii leaves its ball: the check can fail
+    assert not abs(mid[0] + 10 * radius - z[0]) <= radius
+
+
+def test_refined_ball_without_a_certificate_is_one_line_exit_2(rank_deficient, tmp_path):
+    path, _ = rank_deficient
+    target = tmp_path / "s.json"
+    result = run_cli("axyb", "--input", path, "--tier", "ball", "--dps", "30", "--method", "refined",
+                     "--output", target)
+    assert result.returncode == 2, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "no certified enclosure" in result.stderr
+    assert not target.exists()
+
+
+def test_refined_needs_a_high_precision_tier(full_rank):
+    path, _, _ = full_rank
+    for tier in ("float64", "exact"):
+        result = run_cli("axyb", "--input", path, "--tier", tier, "--method", "refined")
+        assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1, result.stderr
+        assert "--method refined" in result.stderr
+
+
+def test_refined_stopped_short_exits_1_with_converged_false(full_rank, tmp_path):
+    path, _, _ = full_rank
+    target = tmp_path / "s.json"
+    result = run_cli("axyb", "--input", path, "--tier", "mp", "--dps", "60", "--method", "refined",
+                     "--maxiter", "1", "--output", target)
+    assert result.returncode == 1, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "NOT converged" in result.stderr
+    assert json.loads(target.read_text())["converged"] is False
+
+
+def test_refined_hermitian_agrees_with_the_exact_tier(tmp_path):
+    rng = np.random.default_rng(REFINED_SEED + 1)
+    matrices = {"A": _random_dq(rng, 2, 2), "B": _random_dq(rng, 2, 2), "C": _random_dq(rng, 2, 2)}
+    path = problem_json(tmp_path / "h.json", matrices, "axyb-hermitian")
+    exact, _, _ = solve_inprocess("axyb-hermitian", "--input", path, "--output", tmp_path / "e.json")
+    refined, _, _ = solve_inprocess("axyb-hermitian", "--input", path, "--tier", "mp", "--dps", "40",
+                                    "--method", "refined", "--output", tmp_path / "r.json")
+    a = _unknown_vector(fractions_of(exact["X"]), fractions_of(exact["Y"]))
+    b = _unknown_vector(_fractions_of_decimals(refined["X"]), _fractions_of_decimals(refined["Y"]))
+    assert max(abs(x - y) for x, y in zip(a, b)) < Fraction(1, 10 ** 38)
