@@ -60,6 +60,19 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
+
+def _load_kinds():
+    """bench/axyb_kinds.py (row 8), loaded by path: bench/ is not a package."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("axyb_kinds", HERE / "axyb_kinds.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+axyb_kinds = _load_kinds()
+
 SCHEMA = "dqverify.axyb-bench/1"
 
 # --- sizes, seeds, repeats ----------------------------------------------------------------------
@@ -370,7 +383,12 @@ def run_solve_worker(spec: dict) -> dict:
 
 def worker_main(spec_text: str) -> int:
     spec = json.loads(spec_text)
-    record = run_solve_worker(spec) if spec["kind"] == "solve" else run_worker(spec)
+    if spec["kind"] == "inputkind":                      # row 8 (issue #15), bench/axyb_kinds.py
+        record = axyb_kinds.run_kind_worker(spec, {"_digest": _digest, "_rss_mib": _rss_mib, "_peak_mib": _peak_mib,
+                                                   "_reset_peak": _reset_peak, "_jsonable": _jsonable,
+                                                   "_rel_residual_float": _rel_residual_float})
+    else:
+        record = run_solve_worker(spec) if spec["kind"] == "solve" else run_worker(spec)
     with open(spec["result"], "w") as fh:
         json.dump(record, fh)
     return 0
@@ -380,7 +398,8 @@ def worker_main(spec_text: str) -> int:
 # parent: schedule, run, compare, report
 # =================================================================================================
 
-def run_job(spec: dict, workdir: Path, timeout: float, label: str, index: int, total: int) -> dict:
+def run_job(spec: dict, workdir: Path, timeout: float, label: str, index: int, total: int,
+            env: dict | None = None) -> dict:
     tag = f"{spec['kind']}-{spec.get('problem', 'axyb')}-{spec['n']}"
     spec = dict(spec, result=str(workdir / f"{tag}.json"))
     if spec["kind"] in ("dense", "structured"):
@@ -391,7 +410,8 @@ def run_job(spec: dict, workdir: Path, timeout: float, label: str, index: int, t
     t0 = time.perf_counter()
     try:
         proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(spec)],
-                              cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, timeout=timeout)
+                              cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, timeout=timeout,
+                              env=env)
         code = proc.returncode
     except subprocess.TimeoutExpired:
         code = None
@@ -788,6 +808,13 @@ def print_report(doc: dict, meas: dict) -> None:
     else:
         print("   not run")
 
+    kinds = doc.get("kinds") or {}
+    if kinds.get("rows"):
+        axyb_kinds.print_kinds(kinds["rows"], fmt_time, fmt_num)
+        for r in kinds.get("measurements", []):
+            if r.get("status") != "ok":
+                print(f"   {r.get('input')} {r.get('solver')} n={r.get('n')}: {r.get('status')}: {r.get('error')}")
+
     print("\ntargets")
     w1 = max(len(t["label"]) for t in doc["targets"])
     w2 = max(len(t["target"]) for t in doc["targets"])
@@ -796,9 +823,23 @@ def print_report(doc: dict, meas: dict) -> None:
     print(f"|{'-' * (w1 + 2)}|{'-' * (w2 + 2)}|{'-' * (w3 + 2)}|---------|")
     for t in doc["targets"]:
         print(f"| {t['label']:{w1}s} | {t['target']:{w2}s} | {(t['measured'] or ''):{w3}s} | {t['verdict']:7s} |")
-    counts = {v: sum(t["verdict"] == v for t in doc["targets"]) for v in ("PASS", "FAIL", "SKIPPED")}
+    if kinds.get("targets"):
+        print("\ntargets of row 8 (issue #15)")
+        _print_target_table(kinds["targets"])
+    everything = doc["targets"] + list(kinds.get("targets") or [])
+    counts = {v: sum(t["verdict"] == v for t in everything) for v in ("PASS", "FAIL", "SKIPPED")}
     print(f"{counts['PASS']} PASS, {counts['FAIL']} FAIL, {counts['SKIPPED']} SKIPPED; "
           f"medians over the repeats in results.json")
+
+
+def _print_target_table(targets: list[dict]) -> None:
+    w1 = max(len(t["label"]) for t in targets)
+    w2 = max(len(t["target"]) for t in targets)
+    w3 = max(max(len(t["measured"] or "") for t in targets), len("measured"))
+    print(f"| {'target':{w1}s} | {'required':{w2}s} | {'measured':{w3}s} | verdict |")
+    print(f"|{'-' * (w1 + 2)}|{'-' * (w2 + 2)}|{'-' * (w3 + 2)}|---------|")
+    for t in targets:
+        print(f"| {t['label']:{w1}s} | {t['target']:{w2}s} | {(t['measured'] or ''):{w3}s} | {t['verdict']:7s} |")
 
 
 # --- plot ---------------------------------------------------------------------------------------
@@ -950,6 +991,9 @@ def parse_args(argv):
                              f"(default {','.join(map(str, DEFAULT_BIG_REPEATS))}; wins over --repeats)")
     parser.add_argument("--strict", action="store_true", help="exit 1 when any target is FAIL")
     parser.add_argument("--skip-check", action="store_true", help="do not time dqverify check / check --quick")
+    parser.add_argument("--skip-kinds", action="store_true", help="do not run row 8 (every input kind, issue #15)")
+    parser.add_argument("--kinds-only", action="store_true",
+                        help="run row 8 alone (the other rows and their targets show as SKIPPED)")
     parser.add_argument("--timeout", metavar="SECONDS", type=float, default=3600.0,
                         help="budget of one measurement (one child process, all its repeats; default 3600); "
                              "an overrun is recorded as timeout and its targets FAIL")
@@ -1013,6 +1057,10 @@ def main(argv=None) -> int:
             return DEFAULT_MP_REPEATS[n]
         return DEFAULT_REPEATS[kind]
 
+    if args.kinds_only:
+        dense_sizes = big_sizes = exact_mp_sizes = exact_only_sizes = ()
+    kind_job_list = [] if args.skip_kinds else axyb_kinds.kind_jobs(quick, WARMUP_SEED)
+
     jobs = []           # (spec, label)
     for n in dense_sizes:
         s = float_seed(n)
@@ -1031,11 +1079,11 @@ def main(argv=None) -> int:
                      f"mp(dps={MP_DPS}) dense n={n}"))
     for n in exact_only_sizes:
         jobs.append(({"kind": "exact", "n": n, "seed": exact_seed(n), "repeats": reps("exact", n)}, f"exact n={n}"))
-    check_jobs = [] if (quick or args.skip_check) else ["quick", "full"]
-    command_rows = QUICK_COMMAND_ROWS if quick else COMMAND_ROWS
+    check_jobs = [] if (quick or args.skip_check or args.kinds_only) else ["quick", "full"]
+    command_rows = () if args.kinds_only else (QUICK_COMMAND_ROWS if quick else COMMAND_ROWS)
     command_repeats = args.repeats or (1 if quick else DEFAULT_COMMAND_REPEATS)
     startup_repeats = args.repeats or (2 if quick else STARTUP_REPEATS)
-    total = len(jobs) + len(check_jobs) + 1 + len(command_rows)
+    total = len(jobs) + len(check_jobs) + 1 + len(command_rows) + len(kind_job_list)
 
     meas, checks = {}, {}
     with tempfile.TemporaryDirectory(prefix="axyb-bench-") as tmp:
@@ -1046,6 +1094,17 @@ def main(argv=None) -> int:
             checks[key] = time_check(key == "quick", reps("check"), workdir, args.timeout, k, total)
         commands = run_commands(command_rows, command_repeats, startup_repeats, workdir, args.timeout,
                                 len(jobs) + len(check_jobs) + 1, total)
+        kind_records = {}
+        # row 8 runs BLAS on one thread unless OPENBLAS_NUM_THREADS says otherwise (as bench/dqsys.py does):
+        # on 2 cores shared with other work, OpenBLAS's second thread spins against the other processes
+        kind_env = dict(os.environ)
+        kind_env.setdefault("OPENBLAS_NUM_THREADS", "1")
+        first = len(jobs) + len(check_jobs) + 1 + len(command_rows) + 1
+        for k, (spec, label) in enumerate(kind_job_list, first):
+            spec = dict(spec, save=str(workdir / f"inputkind-{spec['problem']}-{spec['n']}.npz"))
+            kind_records[(spec["input"], spec["solver"], spec["n"])] = run_job(spec, workdir, args.timeout, label, k, total,
+                                                                               env=kind_env)
+        kind_table = axyb_kinds.kind_rows(kind_records)
 
         # comparisons (the saved solutions live in workdir)
         dvs, svf, evm = [], [], []
@@ -1074,6 +1133,12 @@ def main(argv=None) -> int:
                "exact8": 8 in exact_only_sizes, "check": bool(check_jobs), "skip_check": args.skip_check,
                "commands": tuple(command_rows)}
     targets = evaluate_targets(meas, comparisons, checks, planned, commands)
+    kind_target_rows = ([] if args.skip_kinds else
+                        axyb_kinds.kind_targets(kind_table, quick, fmt_time, fmt_num))
+    if args.kinds_only:
+        for target in targets:
+            if target["verdict"] == "SKIPPED":
+                target["measured"] = "not measured (--kinds-only)"
     del comparisons["dense_vs_structured"]
 
     records = []
@@ -1118,6 +1183,13 @@ def main(argv=None) -> int:
                                    "child); start-up: the command on a 1 x 1 problem with --reference none; "
                                    f"target: command <= {COMMAND_RATIO_MAX:g} x (solve + start-up)"},
         "targets": targets,
+        "kinds": {"definition": axyb_kinds.__doc__.strip(), "skipped": args.skip_kinds,
+                  "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "1"),
+                  "seeds": {f"{spec['input']}-{spec['n']}": spec["seed"] for spec, _ in kind_job_list},
+                  "hermitian_maxiter": {str(n): v for n, v in axyb_kinds.HERMITIAN_MAXITER.items()},
+                  "measurements": [{k: v for k, v in rec.items() if not k.startswith("_")}
+                                   for rec in kind_records.values()],
+                  "rows": kind_table, "targets": kind_target_rows},
         "total_seconds": None,
     }
     doc["total_seconds"] = time.perf_counter() - started
@@ -1128,7 +1200,7 @@ def main(argv=None) -> int:
     write_text_atomic(out / "results.json", json.dumps(_jsonable(doc), indent=1) + "\n")
     write_bytes_atomic(out / "axyb.png", plot(doc, meas))
     print(f"wrote {out / 'results.json'} and {out / 'axyb.png'} ({doc['total_seconds']:.0f} s)")
-    if args.strict and any(t["verdict"] == "FAIL" for t in targets):
+    if args.strict and any(t["verdict"] == "FAIL" for t in targets + kind_target_rows):
         return 1
     return 0
 

@@ -19,18 +19,40 @@ quaternion matrix products only, O(n^3) work per step.
 3. **Exact left preconditioning.**  When ``D`` is onto (every ``a_i^2 + b_j^2 > 0``), the whole
    system is onto, hence consistent, and any invertible ``E`` leaves its solution set
    unchanged.  With ``S = diag(a_i^2 + b_j^2)^(-1/2)`` and ``D_d^+`` the pseudoinverse of the
-   diagonal, ``E = [[S, 0], [-S K D_d^+, S]]`` turns the system into
-   ``[[S D, 0], [S K (I - D_d^+ D), S D]]``, whose spread is that of ``D`` alone.  The dual
-   block rows are then scaled back to about unit norm (:func:`_dual_row_equilibration`, one
-   more invertible left factor).  LSQR from zero on ``E M z = E c`` therefore converges to the
-   minimal-norm solution ``M^+ c``.
-4. **Otherwise** (``D`` not onto: rank-deficient standard parts, or m > n < p) the system may
-   be inconsistent, and left preconditioning would change the least-squares problem; LSQR runs
-   unpreconditioned on ``M`` (still O(n^3) per step, more iterations).
+   diagonal, ``E = [[S, 0], [-S K D_d^+, S_d]]`` turns the system into
+   ``[[S D, 0], [S_d K P_N, S_d D]]`` (``P_N = I - D_d^+ D``, the kernel of D).  Its Gram matrix is
+   ``diag(I, S_d (Lambda + K P_N K^*) S_d)``: the Schur complement ``Lambda + K P_N K^*`` of
+   ``M M^*``, whose spectrum after ``Lambda^(-1/2)`` lies in ``[1, 1 + ||Lambda^(-1/2) K P_N||^2]``;
+   ``S_d`` scales its rows to about unit norm (:func:`_row_weights`).  LSQR from zero on
+   ``E M z = E c`` therefore converges to the minimal-norm solution ``M^+ c``.
+4. **Inactive cells** (``a_i^2 + b_j^2`` at the cut: rank-deficient standard parts, or m > n < p):
+   their standard rows of M are zero, and E drops them (weight 0; a zero row does not change
+   the least-squares solutions).  They form a grid ``I0 x J0``, and on it the Schur complement
+   is exactly ``R -> A' A'^H R + R B'^H B'`` (:func:`_inactive_block`): E applies its inverse
+   square root in the SVD bases of ``A'``, ``B'``.  If the rows kept form a consistent system
+   (``K P_N`` reaches the dual rows of the inactive cells), LSQR on ``E M`` still gives
+   ``M^+ c`` (A_st, B_st of rank n/2: about 15 iterations at every n); the true normal
+   residual ``||M^T r|| / (||M|| ||r||)`` of the original system decides.  When it is not
+   small, or cannot be (``K P_N`` zero on the whole grid, as for m = p = 2n: that phase is
+   skipped), two more phases: the least-squares
+   residual ``r*`` (shared by every least-squares solution) from LSQR on ``M R``, ``R`` the
+   invertible right factor of :func:`_right_preconditioned_operator`; then the minimal-norm
+   solution of the consistent ``M z = c - r*`` with E again.  Last resort, when the true
+   residuals still miss the tolerance: unpreconditioned LSQR on the residual, whose corrections
+   start from 0 and stay in the row space, so the limit is ``M^+ c`` whatever came before.
+   (mp without an exactly diagonal D: unpreconditioned LSQR throughout.)  ``maxiter`` bounds
+   each phase.
 
 The Hermitian problem (Algorithm 4.3, corrected: minimal F^R-norm Hermitian least-squares
-solution) runs LSQR on ``(X, Y) -> A herm(X) - herm(Y) B``, whose adjoint ends in the
-orthogonal projection ``herm``; iterates stay Hermitian, and the limit is ``(M P)^+ c``.
+solution) runs unpreconditioned LSQR in the SVD coordinates (:class:`HermitianStructured`);
+iterates stay Hermitian, and the limit is ``(M P)^+ c``.  Its operator is ill-conditioned by
+its geometry, not by scaling (docs/DESIGN.md, structured-solver notes), so it needs many
+iterations at large n; it says so (``converged``) rather than returning a silent answer.
+
+Every solve reports, in ``details``: ``converged`` (the true residuals of the original system
+pass LSQR's tests S1 or S2 at ``100 tol``), ``iterations`` (all phases), ``relative_residual``
+``||r|| / ||c||``, ``normal_residual`` (``None`` when S1 decided: the normal residual of a
+rounding-level residual means nothing), ``stop_reason`` and ``phases``.
 """
 from __future__ import annotations
 
@@ -305,42 +327,126 @@ def _off_diagonal(tier: Tier, Q: np.ndarray, s: np.ndarray) -> float:
     return float(tier.max_abs(residual))
 
 
-def _dual_row_equilibration(P: StructuredProblem, scaling: np.ndarray) -> np.ndarray:
-    """``(1 + d)^(-1/2)``, ``d`` an estimate of the squared row norms of ``S K (I - D_d^+ D)``.
+def _dual_row_norms(P: StructuredProblem, active: np.ndarray) -> np.ndarray:
+    """``d``, an estimate of the squared row norms of ``K P_N`` (``P_N`` the projector onto the
+    kernel of the standard block D), one per output cell (i, j).
 
-    The rows of the dual block ``[S K P_k, S D]`` have squared norm ``1 + d_ij`` (``S D`` has
-    orthonormal rows).  Kernel directions of D are ``(b_j, a_i) / sqrt(lambda_ij)`` per entry, so
-    ``d_ij ~ S_ij^2 (sum_i' |A_I,ii'|^2 b_j^2 / lambda_i'j + sum_j' |B_I,j'j|^2 a_i^2 / lambda_ij')``
+    Kernel directions of D are ``(b_j, a_i) / sqrt(lambda_ij)`` per active cell; every unknown of
+    an inactive cell (``lambda_ij`` at or below the cut) and every unknown that D never reaches is
+    all kernel.  So ``d_ij ~ sum_i' |A_I,ii'|^2 share_X(i', j) + sum_j' |B_I,j'j|^2 share_Y(i, j')``
     (|q x| = |q| |x| spreads evenly over the four output components; the one cross term at
-    (i, j) is left out).  Scaling those rows back to about unit norm is one more invertible
-    left factor: the solution set, and so the minimal-norm solution, stay the same.
+    (i, j) is left out).
     """
     m, n, p = P.shapes
-    alpha2 = np.zeros(n)
-    alpha2[:min(m, n)] = P.alpha[:min(m, n)] ** 2
-    beta2 = np.zeros(n)
-    beta2[:min(n, p)] = P.beta[:min(n, p)] ** 2
+    k, l = min(m, n), min(n, p)
+    alpha2, beta2 = P.alpha ** 2, P.beta ** 2
     a1 = np.sum(np.asarray(P.A[4:], dtype=np.float64) ** 2, axis=0)      # |A_I,ii'|^2, m x n
     b1 = np.sum(np.asarray(P.B[4:], dtype=np.float64) ** 2, axis=0)      # |B_I,j'j|^2, n x p
-    # kernel share of each unknown entry: X (n x p) and Y (m x n); untouched entries are all kernel
-    lam_x = alpha2[:, None] + P.beta[None, :] ** 2
-    share_x = np.where(lam_x > 0, (P.beta[None, :] ** 2) / np.where(lam_x > 0, lam_x, 1.0), 1.0)
-    share_x[min(m, n):, :] = 1.0
-    lam_y = P.alpha[:, None] ** 2 + beta2[None, :]
-    share_y = np.where(lam_y > 0, (P.alpha[:, None] ** 2) / np.where(lam_y > 0, lam_y, 1.0), 1.0)
-    share_y[:, min(n, p):] = 1.0
-    d = scaling ** 2 * (a1 @ share_x + share_y @ b1)
-    return 1.0 / np.sqrt(1.0 + d)
+    lam = P.lam()
+    safe = np.where(active, lam, 1.0)
+    share_x = np.ones((n, p))                              # X_ij lives in cell (i, j) for i < k
+    share_x[:k, :] = np.where(active[:k, :], beta2[None, :] / safe[:k, :], 1.0)
+    share_y = np.ones((m, n))                              # Y_ij lives in cell (i, j) for j < l
+    share_y[:, :l] = np.where(active[:, :l], alpha2[:, None] / safe[:, :l], 1.0)
+    return a1 @ share_x + share_y @ b1
 
 
-def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable, Callable, Callable]:
-    """``E M`` and its adjoint, and ``c -> E c`` (step 3 of the module notes)."""
+def _row_weights(P: StructuredProblem, active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Weights of the standard and dual rows of the left preconditioner (module notes, step 3).
+
+    Standard rows: ``lambda^(-1/2)`` on active cells, 0 on inactive ones, whose rows of M are zero
+    (dropping a zero row leaves the least-squares solutions alone).  Dual rows: ``S / sqrt(1 + S^2 d)``
+    on active cells (the rows ``[S K P_N, S D]`` scaled back to about unit norm) and ``d^(-1/2)`` on
+    inactive ones (their rows are ``K P_N`` alone); ``d`` from :func:`_dual_row_norms`.
+    """
+    lam = P.lam()
+    d = _dual_row_norms(P, active)
+    scaling = np.where(active, 1.0 / np.sqrt(np.where(active, lam, 1.0)), 0.0)
+    dual = np.where(active, scaling / np.sqrt(1.0 + scaling ** 2 * d),
+                    1.0 / np.sqrt(np.where(d > 0, d, 1.0)))
+    return scaling, dual
+
+
+def _inactive_grid(P: StructuredProblem, cut: float, active: np.ndarray):
+    """``(I0, J0, A', B')`` of :func:`_inactive_block` (float64 copies), or None when there are no
+    inactive cells or they do not form a grid."""
+    if active.all():
+        return None
+    m, n, p = P.shapes
+    k, l = min(m, n), min(n, p)
+    row0, col0 = P.alpha <= cut, P.beta <= cut
+    if not np.array_equal(~active, row0[:, None] & col0[None, :]):
+        return None
+    I0, J0 = np.flatnonzero(row0), np.flatnonzero(col0)
+    rows_x = np.array([i for i in range(n) if i >= k or P.alpha[i] <= cut], dtype=int)
+    cols_y = np.array([j for j in range(n) if j >= l or P.beta[j] <= cut], dtype=int)
+    A1 = np.asarray(P.A[4:], dtype=np.float64)[:, I0][:, :, rows_x]
+    B1 = np.asarray(P.B[4:], dtype=np.float64)[:, cols_y][:, :, J0]
+    return I0, J0, A1, B1
+
+
+def _inactive_block(P: StructuredProblem, cut: float, active: np.ndarray) -> Callable | None:
+    """``S_cc^(-1/2)``, the exact inverse square root of the Schur complement on the inactive cells.
+
+    The inactive cells form a grid ``I0 x J0`` (``alpha_i``, ``beta_j`` both at the cut).  The
+    kernel unknowns that reach them are ``X[I0', J0]`` and ``Y[I0, J0']`` (``I0'`` the rows of X that
+    D never reaches, ``J0'`` the columns of Y), all of them wholly in the kernel, so on those cells
+    ``K P_N K^* R = A' A'^H R + R B'^H B'`` with ``A' = A~_I[I0, I0']`` and ``B' = B~_I[J0', J0]``:
+    diagonal in the quaternion SVD bases of A' and B'.  ``None`` when there is nothing to do
+    (no inactive cells, a non-native tier, or ``K P_N`` zero there: that is the inconsistent case).
+    """
+    grid = _inactive_grid(P, cut, active)
+    if grid is None or not P.tier.native:
+        return None
+    I0, J0, A1, B1 = grid
+    if not (A1.any() or B1.any()):
+        return None
+
+    def gram_basis(Q: np.ndarray, left: bool, size: int) -> tuple[np.ndarray, np.ndarray]:
+        """Unitary U and squared singular values (padded to ``size``) with Q Q^H = U diag(s^2) U^H
+        (``left``) or Q^H Q = V diag(s^2) V^H."""
+        s2 = np.zeros(size)
+        if Q.shape[1] == 0 or Q.shape[2] == 0:
+            eye = np.zeros((4, size, size))
+            eye[0] = np.eye(size)
+            return eye, s2
+        U, sv, V = quaternion_svd(QMatrix(Q, FLOAT64))
+        s2[:sv.size] = sv ** 2
+        return (np.array(U.data) if left else np.array(V.data)), s2
+
+    U1, s1 = gram_basis(A1, True, I0.size)
+    V2, s2 = gram_basis(B1, False, J0.size)
+    total = s1[:, None] + s2[None, :]
+    top = float(total.max(initial=0.0))
+    if top == 0.0:
+        return None
+    weight = np.where(total > (cut * cut), 1.0 / np.sqrt(np.where(total > cut * cut, total, 1.0)), 1.0)[None]
+    U1h, V2h = _qH(FLOAT64, U1), _qH(FLOAT64, V2)
+    grid = np.ix_(I0, J0)
+
+    def apply_block(R: np.ndarray) -> np.ndarray:       # R (4, m, p): its I0 x J0 block is replaced
+        out = np.array(R, copy=True)
+        block = R[:, grid[0], grid[1]]
+        hat = _qmul(FLOAT64, _qmul(FLOAT64, U1h, block), V2) * weight
+        out[:, grid[0], grid[1]] = _qmul(FLOAT64, _qmul(FLOAT64, U1, hat), V2h)
+        return out
+
+    return apply_block
+
+
+def _preconditioned_operator(P: StructuredProblem, cut: float, active: np.ndarray) -> tuple[Callable, Callable, Callable, bool]:
+    """``E M`` and its adjoint, ``c -> E c`` (step 3 of the module notes), and whether the dual
+    rows of the inactive cells got :func:`_inactive_block` (a symmetric map) instead of weights."""
     tier = P.tier
     m, n, p = P.shapes
-    lam = P.lam()
-    scaling = np.where(lam > 0, 1.0 / np.sqrt(np.where(lam > 0, lam, 1.0)), 1.0)
+    scaling, dual = _row_weights(P, active)
     S = P._as_tier(scaling)[None]
-    S_dual = P._as_tier(scaling * _dual_row_equilibration(P, scaling))[None]
+    S_dual = P._as_tier(dual)[None]
+    block = _inactive_block(P, cut, active)
+    weigh = (lambda R: R * S_dual) if block is None else (lambda R: block(R) * active_dual + R * S_dual)
+    if block is not None:
+        active_dual = 1.0 - P._as_tier(np.where(active, 1.0, 0.0))[None]
+        S_dual = S_dual * P._as_tier(np.where(active, 1.0, 0.0))[None]
 
     def project_kernel(X0, Y0, DX0):      # (I - D_d^+ D) on the standard part, given D(X0, Y0)
         px, py = P.D_diagonal_pinv(DX0, cut)
@@ -356,13 +462,13 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
             d0 = P.D(X[:4], Y[:4])
             top = d0 * S
             kx, ky = project_kernel(X[:4], Y[:4], d0)
-            bottom = (P.K(kx, ky) + P.D(X[4:], Y[4:])) * S_dual
+            bottom = weigh(P.K(kx, ky) + P.D(X[4:], Y[4:]))
         return np.concatenate([top.ravel(), bottom.ravel()])
 
     def apply_adjoint(r):
         with tier.context():
             T0 = r[:4 * m * p].reshape(4, m, p) * S
-            T1 = r[4 * m * p:].reshape(4, m, p) * S_dual
+            T1 = weigh(r[4 * m * p:].reshape(4, m, p))
             dx0, dy0 = P.D_adjoint(T0)
             kx, ky = project_kernel_adjoint(*P.K_adjoint(T1))
             dx1, dy1 = P.D_adjoint(T1)
@@ -374,10 +480,55 @@ def _preconditioned_operator(P: StructuredProblem, cut: float) -> tuple[Callable
         C0, C1 = c[:4 * m * p].reshape(4, m, p), c[4 * m * p:].reshape(4, m, p)
         with tier.context():
             top = C0 * S
-            bottom = (C1 - P.K(*P.D_diagonal_pinv(C0, cut))) * S_dual
+            bottom = weigh(C1 - P.K(*P.D_diagonal_pinv(C0, cut)))
         return np.concatenate([top.ravel(), bottom.ravel()])
 
-    return apply, apply_adjoint, precondition
+    return apply, apply_adjoint, precondition, block is not None
+
+
+def _right_preconditioned_operator(P: StructuredProblem, active: np.ndarray) -> tuple[Callable, Callable, Callable]:
+    """``M R`` and its adjoint, and ``w -> R w``, for the least-squares *residual* of a system
+    that is not consistent (module notes, step 4; a diagonal D).
+
+    ``R = [[T, 0], [-D^+ K T, T]]`` with ``T = P_N + D^* Lambda^(-3/2) D`` (unit scaling of the
+    kernel of D, ``lambda^(-1/2)`` on its row space; zero on inactive cells) turns M into
+    ``[[Lambda^(-1/2) D, 0], [Pi_c K T, Lambda^(-1/2) D]]``, ``Pi_c`` the inactive cells: the
+    active rows become orthonormal and only ``K`` on the inactive rows is left.  R is invertible,
+    so ``M R`` has the range of M and the same least-squares residual ``r* = c - P_range(M) c``;
+    which solution R w is does not matter (its minimal norm is restored afterwards).
+    """
+    tier = P.tier
+    m, n, p = P.shapes
+    lam = P.lam()
+    safe = np.where(active, lam, 1.0)
+    f = P._as_tier(np.where(active, 1.0 / safe - safe ** -1.5, 0.0))[None]
+    pinv = P._as_tier(np.where(active, 1.0 / safe, 0.0))[None]
+
+    def T(X, Y):
+        dx, dy = P.D_adjoint(P.D(X, Y) * f)
+        return X - dx, Y - dy
+
+    def lift(w):
+        X, Y = P.split(w)
+        with tier.context():
+            x0, y0 = T(X[:4], Y[:4])
+            x1, y1 = T(X[4:], Y[4:])
+            cx, cy = P.D_adjoint(P.K(x0, y0) * pinv)
+            return P.join(np.concatenate([x0, x1 - cx]), np.concatenate([y0, y1 - cy]))
+
+    def apply(w):
+        return P.apply(lift(w))
+
+    def apply_adjoint(r):
+        g = P.apply_adjoint(r)
+        X, Y = P.split(g)
+        with tier.context():
+            x1, y1 = T(X[4:], Y[4:])
+            kx, ky = P.K_adjoint(P.D(X[4:], Y[4:]) * pinv)
+            x0, y0 = T(X[:4] - kx, Y[:4] - ky)
+        return P.join(np.concatenate([x0, x1]), np.concatenate([y0, y1]))
+
+    return apply, apply_adjoint, lift
 
 
 def _herm(tier: Tier, X: np.ndarray) -> np.ndarray:
@@ -397,8 +548,9 @@ def solve_axyb_structured(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: b
 
     Same answer as :func:`numeric.axyb.solve_axyb` (``hermitian=False``, corrected N signs of
     Theorem 3.5) or :func:`numeric.axyb.solve_axyb_hermitian` (corrected (11)); float64 and
-    mp tiers.  ``details`` reports the method, the iterations, the convergence history and
-    the final true residual.
+    mp tiers.  ``details`` reports the method, the iterations, the convergence history, the
+    true relative residual and normal-equation residual, and ``converged``: a solve that did not
+    reach ``tol`` (within ``maxiter``) returns its last iterate with ``converged`` False.
     """
     _check_sizes(A, B, C)
     tier = A.tier
@@ -410,8 +562,7 @@ def solve_axyb_structured(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: b
         raise ValueError(f"the Hermitian problem needs square A, B, C of one size; got A {A.shape}, B {B.shape}")
     tol = _default_tol(tier) if tol is None else tol
     if hermitian:
-        run, X, Y, strategy = _solve_hermitian(A, B, C, tol, maxiter or 20000)
-        precond = {"preconditioned": False}
+        run, X, Y, strategy, precond = _solve_hermitian(A, B, C, tol, maxiter or 20000)
     else:
         run, X, Y, strategy, precond = _solve_general(A, B, C, tol, maxiter)
     residual = residual_fr(A, B, C, X, Y)
@@ -424,6 +575,9 @@ def solve_axyb_structured(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: b
         consistent, basis = cert["consistent"], "exact ranks over Q of the dense system (--certify)"
     details = {"method": "structured", "strategy": strategy, "iterations": run.iterations,
                "converged": run.converged, "stop_reason": run.reason, "tolerance": tol,
+               "relative_residual": run.check["relative_residual"],
+               "normal_residual": run.check["normal_residual"],
+               "operator_norm_estimate": run.check["operator_norm"],
                "history": run.residual_history, "normal_history": run.normal_history, **precond,
                "unknowns": 8 * n * p + 8 * m * n, "equations": 8 * m * p}
     return AXYBSolution(X, Y, tier, consistent, basis, residual, "corrected", hermitian, cert, details)
@@ -437,6 +591,75 @@ def _residual_consistent(A, B, C, X, Y) -> bool:
     return tier.max_abs(R) <= 1e3 * dims * float(tier.eps) * scale * max(1.0, tier.max_abs(X.data), tier.max_abs(Y.data))
 
 
+def _norm(tier: Tier, v: np.ndarray) -> float:
+    with tier.context():
+        return float(tier.sqrt(np.dot(v, v), nonnegative=True))
+
+
+def _operator_norm(tier: Tier, apply: Callable, adjoint: Callable, start: np.ndarray, steps: int = 8) -> float:
+    """A lower bound of ``||M||_2``: ``steps`` power iterations on ``M^T M`` from ``start``
+    (deterministic: no random start, so no seed); every ``||M v|| / ||v||`` is <= ``||M||_2``."""
+    v, best = start, 0.0
+    with tier.context():
+        for _ in range(steps):
+            size = _norm(tier, v)
+            if size == 0.0:
+                break
+            v = v / tier.scalar(size)
+            image = apply(v)
+            best = max(best, _norm(tier, image))
+            v = adjoint(image)
+    return best
+
+
+def _power_start(tier: Tier, v: np.ndarray) -> np.ndarray:
+    """``M^T c`` plus a fixed pattern, so that a zero ``M^T c`` still starts the power iteration."""
+    pattern = ((np.arange(v.size) % 3) - 1) * 0.5
+    pattern = pattern if tier.native else tier.asarray(pattern)
+    with tier.context():
+        return v + pattern
+
+
+def _optimality(tier: Tier, apply: Callable, adjoint: Callable, c: np.ndarray, z: np.ndarray,
+                norm_m: Callable[[], float]) -> dict:
+    """The true (recomputed, not LSQR's running estimates) residuals of ``M z = c``:
+    ``||r|| / ||c||`` and the relative normal-equation residual ``||M^T r|| / (||M|| ||r||)``.
+
+    ``norm_m`` is called only when the compatible-system test S1 fails without it (it costs a
+    few products): the fast consistent case never pays for it.  It must return a *lower* bound
+    of ``||M||_2``, so that the normal residual is over-, never under-estimated.
+    """
+    with tier.context():
+        r = c - apply(z)
+        g = adjoint(r)
+    rn, gn, cn, zn = _norm(tier, r), _norm(tier, g), _norm(tier, c), _norm(tier, z)
+    check = {"relative_residual": rn / cn if cn > 0 else rn, "residual_norm": rn, "rhs_norm": cn,
+             "solution_norm": zn, "normal_norm": gn, "operator_norm": None, "normal_residual": None,
+             "residual": r, "norm": norm_m}
+    return check
+
+
+def _normal(check: dict) -> float:
+    if check["operator_norm"] is None:
+        check["operator_norm"] = check["norm"]()
+    rn, norm_m = check["residual_norm"], check["operator_norm"]
+    check["normal_residual"] = check["normal_norm"] / (norm_m * rn) if rn > 0 and norm_m > 0 else 0.0
+    return check["normal_residual"]
+
+
+def _accept(check: dict, tol: float) -> tuple[bool, str]:
+    """Convergence in the original (unpreconditioned) problem: LSQR's rules S1 (a compatible
+    system, ``||r|| <= t ||c||``, stricter than S1's ``t (||c|| + ||M|| ||z||)``) and S2
+    (``||M^T r|| <= t ||M|| ||r||``) on the true residuals, with ``t = 100 tol`` (recomputed
+    residuals carry rounding that LSQR's estimates do not)."""
+    t = 100 * tol
+    if check["residual_norm"] <= t * check["rhs_norm"]:
+        return True, "compatible system solved (S1, true residual)"
+    if _normal(check) <= t:
+        return True, "least-squares solution reached (S2, true normal residual)"
+    return False, "tolerance not reached (true residuals)"
+
+
 def _solve_general(A, B, C, tol, maxiter):
     tier = A.tier
     P = StructuredProblem.build(A, B, C)
@@ -444,40 +667,199 @@ def _solve_general(A, B, C, tol, maxiter):
     top = float(max(P.alpha.max(initial=0.0), P.beta.max(initial=0.0)))
     m, n, p = P.shapes
     cut = 8 * max(m, n, p) * FLOAT64.eps * max(top, 1e-300)      # alpha, beta come from the float64 SVD
-    onto = bool(lam.size and np.sqrt(lam.min()) > cut) and top > 0
+    active = lam > cut * cut
+    onto = bool(active.all()) and top > 0
     c = np.concatenate([P.C[:4].ravel(), P.C[4:].ravel()])
-    if onto:
-        apply, adjoint, precondition = _preconditioned_operator(P, cut)
+    norm_cache: list = []
+
+    def norm_m() -> float:                 # computed once, on first need
+        if not norm_cache:
+            norm_cache.append(_operator_norm(tier, P.apply, P.apply_adjoint, _power_start(tier, P.apply_adjoint(c))))
+        return norm_cache[0]
+
+    # Left preconditioning keeps the minimal-norm solution when the rows it keeps form a consistent
+    # system: always when D is onto; with inactive cells (rank-deficient or non-onto standard parts)
+    # when K P_N reaches their dual rows, which the true normal residual below decides.  Only with a
+    # diagonal D (float64) are the rows of inactive cells exactly zero.
+    use_left = top > 0 and (onto or P.diagonal)
+    # K P_N zero on the inactive grid (m = p = 2n): the dual rows there are reached by the range
+    # part of the standard unknowns only, so the weighted solution cannot be the least-squares one
+    grid = _inactive_grid(P, cut, active) if use_left and not onto else None
+    unreachable = grid is not None and not (grid[2].any() or grid[3].any())
+    runs, z, check, accepted, reason, block_used = [], None, None, False, "", False
+    if use_left:
+        apply, adjoint, precondition, block_used = _preconditioned_operator(P, cut, active)
+        strategy = ("left-preconditioned LSQR (standard parts onto: the system is consistent)" if onto else
+                    "left-preconditioned LSQR (zero rows of the inactive cells dropped)")
+    if use_left and not unreachable:
         run = lsqr(tier, apply, adjoint, precondition(c), tol=tol, maxiter=maxiter or 5000)
-        strategy = "left-preconditioned LSQR (standard parts onto: the system is consistent)"
-    else:
-        run = lsqr(tier, P.apply, P.apply_adjoint, c, tol=tol, maxiter=maxiter or 50000)
-        strategy = "unpreconditioned LSQR (standard parts not onto: least squares)"
-    Xt, Yt = P.split(run.x)
+        runs.append(("left-preconditioned LSQR", run))
+        z = run.x
+        check = _optimality(tier, P.apply, P.apply_adjoint, c, z, norm_m)
+        accepted, reason = _accept(check, tol)
+    if unreachable:
+        strategy = "K P_N is zero on the inactive cells: least squares in two phases"
+    if not accepted and use_left and P.diagonal and not onto:
+        # Not consistent: find the least-squares residual r* with a right preconditioner (any
+        # least-squares solution will do), then the minimal-norm solution of the consistent
+        # M z = c - r* with the left one (module notes, step 4).
+        apply_r, adjoint_r, lift = _right_preconditioned_operator(P, active)
+        run = lsqr(tier, apply_r, adjoint_r, c, tol=tol, maxiter=maxiter or 5000)
+        runs.append(("right-preconditioned LSQR for the least-squares residual", run))
+        with tier.context():
+            consistent_part = P.apply(lift(run.x))
+        run = lsqr(tier, apply, adjoint, precondition(consistent_part), tol=tol, maxiter=maxiter or 5000)
+        runs.append(("left-preconditioned LSQR on the consistent part", run))
+        z = run.x
+        strategy += ((": " if unreachable else ", then ") + "right-preconditioned LSQR for the least-squares residual and "
+                     "left-preconditioned LSQR on the consistent part")
+        check = _optimality(tier, P.apply, P.apply_adjoint, c, z, norm_m)
+        accepted, reason = _accept(check, tol)
+    if not accepted:
+        # Unpreconditioned LSQR on the residual: from a start in the row space of M, corrections
+        # from 0 stay in it, so the limit is still M^+ c (a weighted solution is corrected, not kept).
+        rhs = c if z is None else check["residual"]
+        run = lsqr(tier, P.apply, P.apply_adjoint, rhs, tol=tol, maxiter=maxiter or 50000)
+        runs.append(("unpreconditioned LSQR" if z is None else "unpreconditioned LSQR refinement", run))
+        with tier.context():
+            z = run.x if z is None else z + run.x
+        strategy = ("unpreconditioned LSQR (standard parts not onto: least squares)" if len(runs) == 1 else
+                    strategy + ", then unpreconditioned LSQR refinement (the preconditioned solution was not "
+                    "the least-squares solution of the original system to the tolerance)")
+        check = _optimality(tier, P.apply, P.apply_adjoint, c, z, norm_m)
+        accepted, reason = _accept(check, tol)
+    Xt, Yt = P.split(z)
     with tier.context():
         X = _sandwich(tier, P.VA, Xt, _qH(tier, P.VB))
         Y = _sandwich(tier, P.UA, Yt, _qH(tier, P.UB))
-    precond = {"preconditioned": onto, "diagonal_standard_part": P.diagonal,
-               "svd_offdiagonal": P.offdiagonal,
-               "min_sqrt_lambda": float(np.sqrt(lam.min())) if lam.size else 0.0}
-    return run, DQMatrix(X, tier), DQMatrix(Y, tier), strategy, precond
+    precond = {"preconditioned": use_left, "diagonal_standard_part": P.diagonal,
+               "svd_offdiagonal": P.offdiagonal, "inactive_cells": int((~active).sum()),
+               "inactive_block": block_used,
+               "min_sqrt_lambda": float(np.sqrt(lam.min())) if lam.size else 0.0,
+               "phases": [{"method": name, "iterations": r.iterations, "converged": r.converged,
+                           "stop_reason": r.reason} for name, r in runs]}
+    summary = _Run(runs, accepted, reason, check)
+    return summary, DQMatrix(X, tier), DQMatrix(Y, tier), strategy, precond
+
+
+@dataclass(frozen=True)
+class _Run:
+    """The phases of one solve, summarized the way :class:`numeric.krylov.LSQRRun` is, with the
+    verdict on the true residuals of the original problem."""
+
+    runs: list
+    converged: bool
+    reason: str
+    check: dict
+
+    @property
+    def iterations(self) -> int:
+        return sum(run.iterations for _, run in self.runs)
+
+    @property
+    def residual_history(self) -> list:
+        """LSQR's estimates phase by phase (each phase relative to its own right-hand side)."""
+        return [value for index, (_, run) in enumerate(self.runs) for value in run.residual_history[index > 0:]]
+
+    @property
+    def normal_history(self) -> list:
+        return [value for index, (_, run) in enumerate(self.runs) for value in run.normal_history[index > 0:]]
+
+
+def _qherm(tier: Tier, Q: np.ndarray) -> np.ndarray:
+    """``(Q + Q^H) / 2`` for a (4, n, n) quaternion array."""
+    with tier.context():
+        return (Q + _qH(tier, Q)) * tier.scalar(0.5)
+
+
+class HermitianStructured:
+    """The Hermitian problem (Algorithm 4.3, corrected (11)) in the SVD coordinates of the standard parts.
+
+    ``X = V_A X^ V_A^H`` and ``Y = U_B Y^ U_B^H`` keep Hermitian matrices Hermitian and keep the
+    F^R-norm; the residual is read in the coordinates ``U_A^H (.) V_B``.  The operator is
+    ``F(X^, Y^) = A~ X^ W_X - W_Y Y^ B~`` with ``A~ = U_A^H A V_A``, ``B~ = U_B^H B V_B`` and the
+    unitaries ``W_X = V_A^H V_B``, ``W_Y = U_A^H U_B``; its adjoint ends in ``herm`` on each part.
+    Both changes of coordinates are orthogonal, so LSQR from 0 on ``F`` converges to the same
+    minimal-norm Hermitian least-squares solution ``(M P)^+ c`` as on ``(X, Y) -> A herm(X) - herm(Y) B``;
+    each product is one BLAS call (:class:`_Multiplier`).  No preconditioner: see the notes on the
+    Hermitian problem in docs/DESIGN.md for what was measured.
+    """
+
+    def __init__(self, A: DQMatrix, B: DQMatrix, C: DQMatrix):
+        tier = self.tier = A.tier
+        self.n = n = A.shape[0]
+        UA, a, VA = _unitary_factors(tier, A.standard)
+        UB, b, VB = _unitary_factors(tier, B.standard)
+        self.UA, self.VA, self.UB, self.VB = UA, VA, UB, VB
+        UAh, UBh = _qH(tier, UA), _qH(tier, UB)
+        self.At = _sandwich(tier, UAh, A.data, VA)
+        self.Bt = _sandwich(tier, UBh, B.data, VB)
+        self.Ct = _sandwich(tier, UAh, C.data, VB)
+        with tier.context():
+            WX, WY = _qmul(tier, _qH(tier, VA), VB), _qmul(tier, UAh, UB)
+        M = lambda q: _Multiplier(tier, q)
+        At, Bt = self.At, self.Bt
+        self.a0, self.a1, self.a0h, self.a1h = M(At[:4]), M(At[4:]), M(_qH(tier, At[:4])), M(_qH(tier, At[4:]))
+        self.b0, self.b1, self.b0h, self.b1h = M(Bt[:4]), M(Bt[4:]), M(_qH(tier, Bt[:4])), M(_qH(tier, Bt[4:]))
+        self.wxm, self.wxh, self.wym, self.wyh = M(WX), M(_qH(tier, WX)), M(WY), M(_qH(tier, WY))
+        self.c = self.Ct.ravel()
+        for array in (self.UA, self.VA, self.UB, self.VB, self.At, self.Bt, self.Ct, self.c):
+            array.setflags(write=False)
+        self._frozen = True
+
+    def __setattr__(self, name, value):
+        if getattr(self, "_frozen", False):
+            raise AttributeError(f"{type(self).__name__} is immutable")
+        object.__setattr__(self, name, value)
+
+    # unknowns: (X^_st, X^_I, Y^_st, Y^_I), four (4, n, n) Hermitian arrays, flattened
+    def split(self, z):
+        n = self.n
+        return [z[k * 4 * n * n:(k + 1) * 4 * n * n].reshape(4, n, n) for k in range(4)]
+
+    def apply(self, h):
+        """``F(X^, Y^)`` in the residual coordinates, flattened (8, n, n)."""
+        x0, x1, y0, y1 = self.split(h)
+        with self.tier.context():
+            ax0, ax1 = self.a0.left(x0), self.a0.left(x1) + self.a1.left(x0)
+            yb0, yb1 = self.b0.right(y0), self.b0.right(y1) + self.b1.right(y0)
+            r0 = self.wxm.right(ax0) - self.wym.left(yb0)
+            r1 = self.wxm.right(ax1) - self.wym.left(yb1)
+        return np.concatenate([r0.ravel(), r1.ravel()])
+
+    def apply_adjoint(self, r):
+        n, tier = self.n, self.tier
+        r0, r1 = r[:4 * n * n].reshape(4, n, n), r[4 * n * n:].reshape(4, n, n)
+        with tier.context():
+            t0, t1 = self.wxh.right(r0), self.wxh.right(r1)
+            x0 = _qherm(tier, self.a0h.left(t0) + self.a1h.left(t1))
+            x1 = _qherm(tier, self.a0h.left(t1))
+            u0, u1 = self.wyh.left(r0), self.wyh.left(r1)
+            y0 = -_qherm(tier, self.b0h.right(u0) + self.b1h.right(u1))
+            y1 = -_qherm(tier, self.b0h.right(u1))
+        return np.concatenate([x0.ravel(), x1.ravel(), y0.ravel(), y1.ravel()])
+
+    def unknowns(self, h) -> tuple[DQMatrix, DQMatrix]:
+        x0, x1, y0, y1 = self.split(h)
+        tier = self.tier
+        with tier.context():
+            X = _sandwich(tier, self.VA, np.concatenate([x0, x1]), _qH(tier, self.VA))
+            Y = _sandwich(tier, self.UB, np.concatenate([y0, y1]), _qH(tier, self.UB))
+        return DQMatrix(_herm(tier, X), tier), DQMatrix(_herm(tier, Y), tier)
 
 
 def _solve_hermitian(A, B, C, tol, maxiter):
     tier = A.tier
-    n = A.shape[0]
-    size = 8 * n * n
-
-    def apply(z):
-        X = DQMatrix(_herm(tier, z[:size].reshape(8, n, n)), tier)
-        Y = DQMatrix(_herm(tier, z[size:].reshape(8, n, n)), tier)
-        return (A @ X - Y @ B).data.ravel()
-
-    def adjoint(r):
-        X, Y = dual_adjoint_apply(tier, A.data, B.data, r.reshape(8, n, n))
-        return np.concatenate([_herm(tier, X).ravel(), _herm(tier, Y).ravel()])
-
-    run = lsqr(tier, apply, adjoint, C.data.ravel(), tol=tol, maxiter=maxiter)
-    X = _herm(tier, run.x[:size].reshape(8, n, n))
-    Y = _herm(tier, run.x[size:].reshape(8, n, n))
-    return run, DQMatrix(X, tier), DQMatrix(Y, tier), "unpreconditioned LSQR on the Hermitian subspace"
+    H = HermitianStructured(A, B, C)
+    c = H.c
+    norm_m = lambda: _operator_norm(tier, H.apply, H.apply_adjoint, _power_start(tier, H.apply_adjoint(c)))
+    run = lsqr(tier, H.apply, H.apply_adjoint, c, tol=tol, maxiter=maxiter)
+    check = _optimality(tier, H.apply, H.apply_adjoint, c, run.x, norm_m)
+    accepted, reason = _accept(check, tol)
+    X, Y = H.unknowns(run.x)
+    runs = [("unpreconditioned LSQR on the Hermitian subspace (SVD coordinates)", run)]
+    details = {"preconditioned": False,
+               "phases": [{"method": name, "iterations": r.iterations, "converged": r.converged,
+                           "stop_reason": r.reason} for name, r in runs]}
+    return _Run(runs, accepted and run.converged, reason if run.converged else run.reason, check), X, Y, \
+        runs[0][0], details
