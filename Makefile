@@ -26,10 +26,17 @@ system-deps:
 
 ## make report: check every claim, then write results, JUnit, HTML, LaTeX and PDF into reports/build/
 ## (the reports are written even when a verdict differs; make still exits 1 then)
+## With the peers extra, the report also grades the public implementations (a Peer implementations section).
+PEER_FAMILIES := qrank-pinv,products,handeye,dq-exp-log
+
 report: $(STAMP) system-deps
 	mkdir -p $(OUT)
 	$(BIN)/dqverify check --output $(OUT)/results.json --junit $(OUT)/junit.xml; status=$$?; \
-	$(BIN)/dqverify report --results $(OUT)/results.json --output $(OUT) || exit $$?; exit $$status
+	peers=; if $(BIN)/python -c 'import importlib.util as u, sys; sys.exit(not any(u.find_spec(m) for m in ("quatica", "dqrobotics", "cv2")))'; then \
+	  $(BIN)/dqverify oracle export $(OUT)/corpus --families $(PEER_FAMILIES) >/dev/null && \
+	  $(BIN)/dqverify oracle peers $(OUT)/corpus --json $(OUT)/peers.json --output $(OUT)/peers.md >/dev/null && \
+	  peers="--peers $(OUT)/peers.json" || exit $$?; fi; \
+	$(BIN)/dqverify report --results $(OUT)/results.json --output $(OUT) $$peers || exit $$?; exit $$status
 
 ## make test: the test suite (unit tests, doctests, registry lint, CLI, reports in Chromium and pdflatex)
 test: $(STAMP) system-deps

@@ -21,6 +21,9 @@ it covers, like any candidate.  Adapters (the ``peers`` extra installs the libra
 
 A peer that is not installed is reported in one line and the others are graded.  A convention
 difference is labelled as such in its own column of the table, not counted as a failure.
+``--json FILE`` writes the rows as a ``dqverify.peers/1`` document (:func:`peers_document`,
+``docs/peers.schema.json``), which ``dqverify report --peers FILE`` renders as the report's
+"Peer implementations" section.
 """
 from __future__ import annotations
 
@@ -33,8 +36,9 @@ from typing import Callable
 import numpy as np
 
 from dqverify.numeric.oracle import grade_vector, reference_array
+from dqverify.schemas import PEERS_SCHEMA
 
-__all__ = ["PEERS", "Peer", "grade_peers", "table_markdown"]
+__all__ = ["PEERS", "Peer", "grade_peers", "peers_document", "reproducer", "table_markdown"]
 
 
 @dataclass(frozen=True)
@@ -212,20 +216,28 @@ def _grade(vector: dict, answers: dict) -> dict:
     return grade_vector({**vector, "outputs": {k: s for k, s in vector["outputs"].items() if k in answers}}, answers)
 
 
-def _attempt(peer: Peer, vector: dict) -> tuple[bool, float, str, dict | None]:
-    """(passed, worst error, why it failed, the answers) of one peer on one vector."""
+def _ratio(error: float, tolerance: float) -> float:
+    """``error / tolerance``; an exact output (tolerance 0, e.g. a rank) gives 0 or inf."""
+    if tolerance > 0:
+        return error / tolerance
+    return 0.0 if error == 0 else math.inf
+
+
+def _attempt(peer: Peer, vector: dict) -> tuple[bool, float, float, str, dict | None]:
+    """(passed, worst error, worst error / tolerance, why it failed, the answers) of one peer on one vector."""
     try:
         with np.errstate(all="ignore"):
             answers = peer.solve(vector)
         grade = _grade(vector, answers)
     except Exception as error_:         # a peer crashing on a vector fails that vector
-        return False, math.inf, f"raised {type(error_).__name__}: {str(error_)[:80]}", None
+        return False, math.inf, math.inf, f"raised {type(error_).__name__}: {str(error_)[:80]}", None
     error = max((r["error"] for r in grade["outputs"].values()), default=0.0)
+    ratio = max((_ratio(r["error"], r["tolerance"]) for r in grade["outputs"].values()), default=0.0)
     why = "; ".join(f"{k} err {r['error']:.3g} > tol {r['tolerance']:.3g}"
                     for k, r in grade["outputs"].items() if not r["passed"])
     if any(not np.all(np.isfinite(np.asarray(a, float))) for a in answers.values()):
         why = "NaN or inf in the answer; " + why
-    return grade["passed"], error, why, answers
+    return grade["passed"], error, ratio, why, answers
 
 
 def _other_convention(vector: dict, answers: dict | None, lookup: dict[str, dict]) -> str | None:
@@ -245,13 +257,26 @@ def _other_convention(vector: dict, answers: dict | None, lookup: dict[str, dict
         return None
 
 
+def reproducer(peer: str, vector: dict, seed: int | None = None) -> str:
+    """One shell line that reproduces ``peer`` on ``vector``: with the corpus ``seed`` known, the export
+    of the vector's family (exports are byte-reproducible per family and seed) and then the grading;
+    without it, the grading on ``DIR``, the corpus directory."""
+    grade = f"dqverify oracle peers {{}} --peers {peer} --vectors {vector['id']}"
+    if seed is None:
+        return grade.format("DIR")
+    return f"dqverify oracle export corpus --families {vector['family']} --seed {seed} && " + grade.format("corpus")
+
+
 def grade_peers(vectors: list[dict], names: list[str] | None = None,
-                corpus: list[dict] | None = None) -> tuple[list[dict], list[str]]:
+                corpus: list[dict] | None = None, seed: int | None = None) -> tuple[list[dict], list[str]]:
     """Rows of the peers table, and one line per peer that is not installed.
 
     A vector the peer fails, but whose twin in another convention (same input, ``details.same_input``,
     looked up in ``corpus``, default ``vectors``) it passes, is a *convention difference*: listed in the
-    row's ``convention``, counted neither as passed nor as failed."""
+    row's ``convention``, counted neither as passed nor as failed.  ``worst_error`` is the largest
+    absolute error, ``worst_ratio`` the largest error divided by its vector's tolerance (a pass is at
+    most 1), both over the vectors that are not convention differences; ``reproducer`` is
+    :func:`reproducer` of the first failing vector (``seed``: the corpus's, from its manifest)."""
     lookup = {v["id"]: v for v in (corpus if corpus is not None else vectors)}
     rows, missing = [], []
     for peer in PEERS:
@@ -265,9 +290,9 @@ def grade_peers(vectors: list[dict], names: list[str] | None = None,
             missing.append(f"peer {peer.name}: {peer.distribution} is not installed "
                            "(pip install 'dqverify[peers]'); skipped")
             continue
-        passed, worst, first, conventions, failed, matched = 0, 0.0, None, [], [], set()
+        passed, worst, worst_ratio, first, conventions, failed, matched = 0, 0.0, 0.0, None, [], [], set()
         for v in covered:
-            ok, error, why, answers = _attempt(peer, v)
+            ok, error, ratio, why, answers = _attempt(peer, v)
             if not ok:
                 other = _other_convention(v, answers, lookup)
                 legacy = [peer.convention[k] for k in peer.convention if k in v["outputs"]]
@@ -276,25 +301,47 @@ def grade_peers(vectors: list[dict], names: list[str] | None = None,
                     matched.add(other or ", ".join(legacy))
                     continue
             passed += ok
-            worst = max(worst, error)
+            worst, worst_ratio = max(worst, error), max(worst_ratio, ratio)
             if not ok:
                 failed.append(v["id"] + (" (NaN)" if why.startswith("NaN") else ""))
             if not ok and first is None:
-                first = (v["id"], why)
+                first = (v, why)
         rows.append({"family": covered[0]["family"], "peer": peer.name, "distribution": peer.distribution,
                      "version": version, "call": peer.note, "passed": passed, "graded": len(covered),
-                     "worst_error": worst, "first_failure": first[0] if first else None,
+                     "worst_error": worst, "worst_ratio": worst_ratio,
+                     "first_failure": first[0]["id"] if first else None,
                      "failure": first[1] if first else None, "convention": conventions,
                      "convention_matched": sorted(matched), "failed": failed,
-                     "reproducer": (f"dqverify oracle peers DIR --peers {peer.name} --vectors {first[0]}"
-                                    if first else None)})
+                     "reproducer": reproducer(peer.name, first[0], seed) if first else None})
     return rows, missing
+
+
+def _finite(value: float) -> float | None:
+    """A JSON number, or null for an error that is not finite (NaN or inf answers, a crash, a wrong
+    shape or integer): JSON has no infinity."""
+    return float(value) if math.isfinite(value) else None
+
+
+def peers_document(rows: list[dict], missing: list[str], manifest: dict | None = None,
+                   selection: dict | None = None) -> dict:
+    """The rows as a ``dqverify.peers/1`` document (JSON Schema in ``docs/peers.schema.json``), the
+    input of ``dqverify report --peers``.  Errors that are not finite become ``null``; ``corpus`` says
+    which corpus was graded (its seed and families, from its manifest)."""
+    manifest = manifest or {}
+    corpus = {"seed": manifest.get("seed"), "families": list(manifest.get("families") or []),
+              "vectors": len(manifest.get("vectors") or [])}
+    return {"schema": PEERS_SCHEMA, "generator": "dqverify oracle peers", "corpus": corpus,
+            "selection": {k: (list(v) if v else None) for k, v in (selection or {}).items()},
+            "missing": list(missing),
+            "rows": [dict(r, worst_error=_finite(r["worst_error"]), worst_ratio=_finite(r["worst_ratio"]))
+                     for r in rows]}
 
 
 def table_markdown(rows: list[dict]) -> str:
     """The peers table.  ``vectors passed`` counts the passes among all graded vectors; a convention
     difference (the answer equals the reference of another convention for the same input) has its own
-    column and is not a failure; ``worst error`` is over the vectors that are not convention differences."""
+    column and is not a failure; ``worst error`` (absolute, and divided by the vector's tolerance: a
+    pass is at most 1) is over the vectors that are not convention differences."""
     lines = ["| family | peer (version) | call | vectors passed | convention differences (not failures) | "
              "worst error | first failing vector | reproducer |",
              "|---|---|---|---|---|---|---|---|"]
@@ -308,5 +355,6 @@ def table_markdown(rows: list[dict]) -> str:
             conv = f"{len(r['convention'])}, answers equal the {matched} reference: {', '.join(r['convention'])}"
         repro = f"`{r['reproducer']}`" if r["reproducer"] else ""
         lines.append(f"| {r['family']} | {r['peer']} ({r['distribution']} {r['version']}) | {r['call']} | "
-                     f"{r['passed']} of {r['graded']} | {conv} | {r['worst_error']:.3g} | {fail} | {repro} |")
+                     f"{r['passed']} of {r['graded']} | {conv} | {r['worst_error']:.3g} ({r['worst_ratio']:.3g} × tol) | "
+                     f"{fail} | {repro} |")
     return "\n".join(lines) + "\n"

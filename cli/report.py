@@ -1,12 +1,14 @@
 """``dqverify report``: render the results JSON into HTML, LaTeX and PDF (issue #6).
 
-``dqverify report [--results FILE] [--out DIR] [--format html,tex,pdf]``
+``dqverify report [--results FILE] [--out DIR] [--format html,tex,pdf] [--peers FILE]``
 
 Without ``--results`` the checks run first (``--quick``, ``--seed``, ``--paper``, ``--claim`` as
 for ``dqverify check``), with one progress line per claim on stderr, and the results are also
 written to ``DIR/results.json``.  The report is rendered from the results document only
 (:mod:`reports`), never from printed output.  Besides the report, ``DIR/badge-<paper>.svg`` per
-paper (:mod:`dqverify.reports.badges`).  Every file is rendered first, then each is written to a
+paper (:mod:`dqverify.reports.badges`).  ``--peers FILE`` (``dqverify oracle peers --json``, schema
+``dqverify.peers/1``) adds the section "Peer implementations" (:mod:`dqverify.reports.peers`); the
+file is read and checked before anything runs.  Every file is rendered first, then each is written to a
 temporary name and all are renamed into place together.  Bad input raises
 :class:`dqverify.cli.errors.UsageError` (exit code 2).
 """
@@ -19,7 +21,7 @@ from pathlib import Path
 
 from dqverify.proofs.model import CheckContext
 from dqverify.proofs.runner import results_document, run_claims
-from dqverify.reports import PdfError, render_report, validate_results
+from dqverify.reports import PdfError, render_report, validate_peers, validate_results
 from dqverify.reports.badges import badge_name
 from dqverify.reports.model import paper_keys
 
@@ -59,6 +61,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="comma-separated subset of html,tex,pdf (default all three)")
     report.add_argument("--bench", metavar="FILE", type=Path, default=DEFAULT_BENCH,
                         help="hand-eye benchmark JSON to plot if it exists (default bench/handeye-results.json)")
+    report.add_argument("--peers", metavar="FILE", type=Path, default=None,
+                        help="peer grading JSON (schema dqverify.peers/1) written by `dqverify oracle peers --json`: "
+                             "adds the section \"Peer implementations\"")
     group = report.add_argument_group("when the checks run (no --results)", PAPERS_HELP)
     group.add_argument("--quick", action="store_true", help="smaller sizes and fewer samples")
     group.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
@@ -106,9 +111,13 @@ def run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise UsageError(f"cannot write the report: {out} exists and is not a directory")
     names = ["report.html", "report.tex", "report.pdf"] + ([] if args.results is not None else ["results.json"])
-    refuse_overwrite([(f"the report's {name}", out / name) for name in names],
-                     [("--results", args.results), ("--bench", args.bench)])
+    inputs = [("--results", args.results), ("--bench", args.bench), ("--peers", args.peers)]
+    refuse_overwrite([(f"the report's {name}", out / name) for name in names], inputs)
     check_output_dir(out)                          # before any check runs or anything is rendered
+    peers = None
+    if args.peers is not None:                     # a bad peers file is refused before the checks run
+        peers = read_json(args.peers, "peers file")
+        validate_peers(peers, str(args.peers))
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -121,11 +130,11 @@ def run(args: argparse.Namespace) -> int:
         validate_results(document, "the checks' results")
     # the badges' names depend on the papers in the results: checked once those are known
     refuse_overwrite([(f"the report's {badge_name(key)}", out / badge_name(key)) for key in paper_keys(document)],
-                     [("--results", args.results), ("--bench", args.bench)])
+                     inputs)
     results = {} if args.results is not None else \
         {"results.json": (json.dumps(document, indent=1, sort_keys=True) + "\n").encode("utf-8")}
     try:
-        files = {**results, **render_report(document, args.formats, bench=_bench(args.bench))}
+        files = {**results, **render_report(document, args.formats, bench=_bench(args.bench), peers=peers)}
     except PdfError as error:
         if results:                                # the checks' results are kept even so
             write_atomic(out / "results.json", results["results.json"])

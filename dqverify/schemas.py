@@ -5,7 +5,7 @@ shape gets a new version number.
 """
 
 __all__ = ["RESULTS_SCHEMA", "PROBLEM_SCHEMA", "SOLUTION_SCHEMA", "VECTORS_SCHEMA", "CANDIDATE_SCHEMA",
-           "HANDEYE_SCHEMA", "MANIFEST_SCHEMA", "VERDICTS", "VERDICT_MEANING"]
+           "HANDEYE_SCHEMA", "MANIFEST_SCHEMA", "PEERS_SCHEMA", "VERDICTS", "VERDICT_MEANING"]
 
 RESULTS_SCHEMA = "dqverify.results/1"
 PROBLEM_SCHEMA = "dqverify.problem/1"
@@ -14,6 +14,7 @@ VECTORS_SCHEMA = "dqverify.vectors/1"
 CANDIDATE_SCHEMA = "dqverify.candidate/1"
 HANDEYE_SCHEMA = "dqverify.handeye/1"
 MANIFEST_SCHEMA = "dqverify.manifest/1"       # `dqverify list --json`; docs/claims-manifest.schema.json
+PEERS_SCHEMA = "dqverify.peers/1"             # `dqverify oracle peers --json`; docs/peers.schema.json
 
 #: Verdicts in report order; ``dqverify.proofs.model.Verdict`` is built from this tuple.
 VERDICTS = ("PROVED", "CONFIRMED", "REFUTED", "INCONCLUSIVE", "VACUOUS", "NOT_CHECKED")

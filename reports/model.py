@@ -505,6 +505,7 @@ def build_view(document: dict, *, extra: dict | None = None) -> dict:
         "unexpected": unexpected,
         "claims": views,
         "mutation": mutation,
+        "peers": None,                       # the "Peer implementations" section (reports/peers.py), when given
         **(extra or {}),
     }
 

@@ -27,6 +27,7 @@ from .badges import badge_name, badge_svg
 from .deps import fragment, graph_svg
 from .mathml import statement_html, statement_tex, tex_escape
 from .model import build_view, pretty_lines
+from .peers import peers_view
 from .plots import VERDICT_COLORS, figures
 
 __all__ = ["render_html", "render_tex", "compile_pdf", "render_report", "render_badges", "PdfError", "FORMATS",
@@ -56,10 +57,17 @@ def _html_env() -> Environment:
     return env
 
 
-def render_html(document: dict, *, bench: dict | None = None, figs: list | None = None) -> str:
-    """The HTML report (a single offline file)."""
+def _view(document: dict, peers: dict | None) -> dict:
+    """The view of the results, with the "Peer implementations" section when a peers document
+    (``dqverify.peers/1``, :mod:`.peers`) is given."""
+    return build_view(document, extra={"peers": peers_view(peers)} if peers is not None else None)
+
+
+def render_html(document: dict, *, bench: dict | None = None, figs: list | None = None,
+                peers: dict | None = None) -> str:
+    """The HTML report (a single offline file); ``peers``: a ``dqverify.peers/1`` document to show."""
     failures: list[str] = []
-    view = build_view(document)
+    view = _view(document, peers)
     figs = figures(view, bench) if figs is None else figs
     env = _html_env()
     env.filters["statement"] = lambda s: statement_html(s, failures)
@@ -96,6 +104,12 @@ def _tex_breakable(text: str) -> Markup:
     return Markup(re.sub(r"(/|,|;|\\_)", r"\1\\allowbreak{}", escaped))
 
 
+def _tex_breakable_all(text: str) -> Markup:
+    r"""Escaped text with break points after ``-`` too (vector ids, shell lines in narrow columns)."""
+    escaped = tex_escape(text)
+    return Markup(re.sub(r"(/|,|;|-|\\_)", r"\1\\allowbreak{}", escaped))
+
+
 def _wrap(lines: list[str], width: int = 92) -> list[str]:
     import textwrap
 
@@ -129,6 +143,7 @@ def _tex_env() -> Environment:
     env.filters["statement"] = statement_tex
     env.filters["target"] = _tex_target
     env.filters["breakable"] = _tex_breakable
+    env.filters["breakall"] = _tex_breakable_all
     env.filters["texlines"] = _tex_lines
     env.filters["pretty"] = lambda value: pretty_lines(value, eps="eps")
     env.filters["raw"] = lambda s: Markup(s)
@@ -146,9 +161,10 @@ def _tex_url(url: str) -> Markup:
 
 
 def render_tex(document: dict, *, figure_dir: str = FIGURE_DIR, figs: list | None = None,
-               bench: dict | None = None) -> str:
-    """The LaTeX report.  Figures are referenced as ``<figure_dir>/<name>.png``."""
-    view = build_view(document)
+               bench: dict | None = None, peers: dict | None = None) -> str:
+    """The LaTeX report.  Figures are referenced as ``<figure_dir>/<name>.png``; ``peers``: a
+    ``dqverify.peers/1`` document to show."""
+    view = _view(document, peers)
     figs = figures(view, bench) if figs is None else figs
     colors = {k: "%.3f,%.3f,%.3f" % tuple(int(v[i:i + 2], 16) / 255 for i in (1, 3, 5)) for k, v in VERDICT_COLORS.items()}
     files = [dict(f, path=f"{figure_dir}/{f['name']}.png") for f in figs]
@@ -202,18 +218,20 @@ def compile_pdf(tex: str, figs: list[dict], *, figure_dir: str = FIGURE_DIR, tim
         return pdf.read_bytes()
 
 
-def render_report(document: dict, formats=FORMATS, *, bench: dict | None = None) -> dict[str, bytes]:
+def render_report(document: dict, formats=FORMATS, *, bench: dict | None = None,
+                  peers: dict | None = None) -> dict[str, bytes]:
     """The report files of ``document`` as ``{relative name: bytes}``: ``report.{html,tex,pdf}``
     (those in ``formats``), with the .tex its figures under ``figures/``, and always one status
-    badge per paper, ``badge-<paper>.svg``.  Nothing is written
+    badge per paper, ``badge-<paper>.svg``.  ``peers`` (a ``dqverify.peers/1`` document) adds the
+    "Peer implementations" section to both renderings.  Nothing is written
     here: the PDF is compiled in a private temporary directory, and the caller writes the files."""
     view = build_view(document)
     figs = figures(view, bench, dependencies="tex" in formats or "pdf" in formats)
     files: dict[str, bytes] = {}
     if "html" in formats:
-        files["report.html"] = render_html(document, figs=figs).encode("utf-8")
+        files["report.html"] = render_html(document, figs=figs, peers=peers).encode("utf-8")
     if "tex" in formats or "pdf" in formats:
-        tex = render_tex(document, figs=figs)
+        tex = render_tex(document, figs=figs, peers=peers)
         if "pdf" in formats:
             files["report.pdf"] = compile_pdf(tex, figs)
         if "tex" in formats:

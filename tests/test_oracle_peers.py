@@ -49,6 +49,10 @@ def test_quatica_findings(corpus, tmp_path):
     svd = _row(out, "quatica-real-svd")
     assert "5 of 6" in svd and "`qrank-pinv-cond1e12-01`" in svd
     assert "--peers quatica-real-svd --vectors qrank-pinv-cond1e12-01" in svd
+    # the reproducer starts from nothing: the family's export at the corpus's seed, then the grading
+    assert ("`dqverify oracle export corpus --families qrank-pinv --seed 0 && dqverify oracle peers corpus "
+            "--peers quatica-real-svd --vectors qrank-pinv-cond1e12-01`") in svd
+    assert _cells(out, "quatica-real-svd")[5].endswith("× tol)")        # worst error, relative to the tolerance
     assert "6 of 6" in _row(out, "quatica-rank")
     assert report.read_text().startswith("## Peer implementations graded by the oracle")
 
