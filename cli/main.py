@@ -5,8 +5,9 @@ differs from its expected verdict, 2 usage or input error, 130 interrupted (Ctrl
 terminated (SIGTERM, handled like Ctrl-C: forked children are killed and nothing is written).
 
 This module imports nothing heavy at the top: the sub-commands (SymPy, numpy, rich) load inside
-:func:`main`, after the interrupt handling is in place, so a Ctrl-C during start-up ends with exit
-code 130 and one line, not a traceback.  Failures of the output itself (a closed pipe such as
+:func:`main` while Ctrl-C and SIGTERM are *held* (recorded, not raised: see :func:`_hold`), and a
+held signal is raised once they have loaded, so a Ctrl-C during start-up ends with exit code 130
+and one line, never a traceback, a lost signal or exit code -2.  Failures of the output itself (a closed pipe such as
 ``| head -1``, a full disk, ``> /dev/full``) and input nested too deeply also end as one line and
 exit code 2.
 """
@@ -38,12 +39,25 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, raised like Ctrl-C so that every cleanup path for Ctrl-C runs for it too."""
 
 
-#: Signals that arrived before :func:`main` could handle them (while the program starts).
-_EARLY: list[int] = []
+#: Signals that arrived while they were held (see :func:`_hold`), in order of arrival.
+_HELD: list[int] = []
+#: The handlers SIGINT and SIGTERM had before this module held them (the program's start-up).
+_AT_START: dict[int, object] = {}
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-def _defer(signum, frame) -> None:
-    _EARLY.append(signum)
+def _hold(signum, frame) -> None:
+    """Remember a signal instead of raising it; :func:`_release_signals` raises it later.
+
+    Ctrl-C raises KeyboardInterrupt at whatever bytecode runs next, and while the sub-commands
+    load that is often inside a third-party import, where it is lost or misreported (issue #19,
+    measured under CPU load): mpmath imports gmpy2 under a bare ``except:`` (the Ctrl-C is
+    swallowed and the check runs to the end); gmpy2 runs Python code through ``PyRun_String``,
+    which makes CPython remember the KeyboardInterrupt as unhandled even after :func:`main`
+    caught it, so the process printed the one-line message and then killed itself with SIGINT
+    (exit code -2 instead of 130); exceptions in import-lock callbacks and at-fork hooks are
+    only printed, as a traceback.  Held signals arrive at one known point instead."""
+    _HELD.append(signum)
 
 
 def _started_as_the_program() -> bool:
@@ -54,27 +68,58 @@ def _started_as_the_program() -> bool:
     return tail == "dqverify" or (tail == "__main__.py" and os.path.basename(head) == "dqverify")
 
 
+def _hold_signals() -> dict[int, object]:
+    """Hold SIGINT and SIGTERM (main thread only).  Returns, for each signal held, the handler
+    it had before (the one from before start-up if start-up already held it).  A signal that is
+    ignored (a background job) or whose handler was not set from Python is left alone."""
+    previous: dict[int, object] = {}
+    for signum in _SIGNALS:
+        try:
+            current = signal.getsignal(signum)
+            if current is _hold:
+                current = _AT_START.get(signum)
+            if current is None or current is signal.SIG_IGN:
+                continue
+            signal.signal(signum, _hold)
+            previous[signum] = current
+        except (ValueError, OSError):          # not the main thread
+            pass
+    return previous
+
+
+def _release_signals(previous: dict[int, object]) -> None:
+    """While a command runs: Ctrl-C raises KeyboardInterrupt (the handler it had before) and
+    SIGTERM raises :class:`Terminated`.  A signal that was held is raised now, through its
+    handler, so it is reported like one that arrives later."""
+    for signum, handler in previous.items():
+        try:
+            signal.signal(signum, _on_sigterm if signum == signal.SIGTERM else handler)
+        except (ValueError, OSError):
+            pass
+    if _HELD:
+        first = _HELD[0]
+        _HELD.clear()
+        if first in previous:
+            signal.raise_signal(first)         # runs the handler just installed: raises here
+
+
+def _restore_signals(previous: dict[int, object]) -> None:
+    """After the command: the handlers from before :func:`main`.  The program itself keeps
+    holding them instead: its exit code is decided, and a Ctrl-C during the interpreter's
+    shutdown must not turn it into a traceback or -2."""
+    program = _started_as_the_program()
+    for signum, handler in previous.items():
+        try:
+            signal.signal(signum, _hold if program else handler)
+        except (ValueError, OSError):
+            pass
+    if not program:
+        _HELD.clear()
+
+
 if _started_as_the_program():
-    # From here until main() runs, Ctrl-C and SIGTERM are remembered, not raised: main() raises
-    # them inside its handlers, so an interrupted start-up still ends with 130 (143) and one line.
-    try:
-        signal.signal(signal.SIGINT, _defer)
-        signal.signal(signal.SIGTERM, _defer)
-    except (ValueError, OSError):
-        pass
-
-
-def _take_early_signals() -> None:
-    """Restore the normal handlers (if start-up deferred them) and raise a signal that came early."""
-    try:
-        if signal.getsignal(signal.SIGINT) is _defer:
-            signal.signal(signal.SIGINT, signal.default_int_handler)
-    except (ValueError, OSError):
-        pass
-    if _EARLY:
-        first = _EARLY[0]
-        _EARLY.clear()
-        raise Terminated() if first == signal.SIGTERM else KeyboardInterrupt()
+    # From here until main() has loaded the sub-commands, Ctrl-C and SIGTERM are held, not raised.
+    _AT_START.update(_hold_signals())
 
 
 def _module(command: str):
@@ -103,16 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _on_sigterm(signum, frame):
+    """SIGTERM while a command runs: raised like Ctrl-C (forked children are killed, nothing is written)."""
     raise Terminated()
-
-
-def _install_sigterm():
-    """SIGTERM raises :class:`Terminated` while a command runs (main thread only); the previous
-    handler, to restore, or None when nothing was installed."""
-    try:
-        return signal.signal(signal.SIGTERM, _on_sigterm)
-    except (ValueError, OSError):              # not the main thread
-        return None
 
 
 def _quiet_stdout() -> None:
@@ -143,21 +180,23 @@ def _first_line(text: str, limit: int = 500) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    previous = None
+    previous = _hold_signals()
     try:
         try:
-            previous = _install_sigterm()
-            _take_early_signals()
-            parser = build_parser()
-            args = parser.parse_args(argv)
-            if args.command is None:
+            try:
+                parser = build_parser()            # imports every sub-command: signals are held
+                args = parser.parse_args(argv)
+                command = _module(args.command) if args.command is not None else None
+            finally:
+                _release_signals(previous)         # a Ctrl-C from start-up is raised here
+            if command is None:
                 parser.print_help()
                 return EXIT_USAGE
             with warnings.catch_warnings():
                 # numpy's overflow/invalid-value warnings would add lines around the one-line
                 # messages; every number that reaches the output says how certain it is instead
                 warnings.simplefilter("ignore", RuntimeWarning)
-                code = _module(args.command).run(args)
+                code = command.run(args)
             sys.stdout.flush()
             return code
         except InputError as error:
@@ -186,8 +225,4 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt as stop:          # a second Ctrl-C while the first one is reported
         return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
     finally:
-        if previous is not None and previous is not _defer:
-            try:
-                signal.signal(signal.SIGTERM, previous)
-            except (ValueError, OSError):
-                pass
+        _restore_signals(previous)

@@ -11,6 +11,7 @@ import sys
 import time
 import traceback
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
@@ -85,11 +86,15 @@ def _portable(result: CheckResult) -> CheckResult:
                        jsonable(result.counterexample), int(result.instances), str(result.reason))
 
 
-def _child(checks: tuple[Check, ...], context: CheckContext, connection) -> None:
-    """In the forked child: run the checks one by one, sending each result as it is done."""
+def _child(checks: tuple[Check, ...], context: CheckContext, connection, parent: int | None = None) -> None:
+    """In the forked child: run the checks one by one, sending each result as it is done.
+
+    The child starts with the parent's signals held (:func:`_signals_held`), so a Ctrl-C that
+    reaches it before this point (a terminal sends it to the whole process group) is dropped,
+    not raised as a traceback from multiprocessing's start-up code."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)    # the parent handles Ctrl-C and kills us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)   # not the command line's handler: die quietly
-    _die_with_parent()
+    _die_with_parent(parent)
     try:
         for index, check in enumerate(checks):
             result = _portable(_run_check(check, context))
@@ -105,9 +110,12 @@ def _child(checks: tuple[Check, ...], context: CheckContext, connection) -> None
         connection.close()
 
 
-def _die_with_parent() -> None:
+def _die_with_parent(parent: int | None = None) -> None:
     """Linux: the kernel sends this child SIGKILL when its parent dies, however the parent ends
-    (even by SIGKILL), so no check keeps computing as an orphan.  Elsewhere nothing happens."""
+    (even by SIGKILL), so no check keeps computing as an orphan.  Elsewhere nothing happens.
+
+    ``parent`` is the pid of the process that forked us: if it died before the request was made
+    (the kernel then never sends the signal), the child ends at once."""
     if not sys.platform.startswith("linux"):
         return
     try:
@@ -118,9 +126,46 @@ def _die_with_parent() -> None:
         libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
     except (OSError, AttributeError):
         pass
+    if parent is not None and os.getppid() != parent:
+        os._exit(1)
+
+
+@contextmanager
+def _signals_held():
+    """SIGINT and SIGTERM are held (recorded, not raised) inside the block, then raised through
+    the handlers they had, in the order they came (main thread only; elsewhere nothing changes).
+
+    For forking a child and registering it (issue #19): a KeyboardInterrupt raised inside
+    ``os.fork()``'s at-fork hooks (``logging`` registers some) is only printed and then lost,
+    so the parent waited for the claim to finish; one raised after the fork but before the
+    child is registered leaves the child unkilled; and a child forked while the parent's
+    handler raises can itself raise before it installs its own handlers."""
+    held: list[int] = []
+
+    def hold(signum, frame):
+        held.append(signum)
+
+    previous = {}
+    try:
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            handler = signal.getsignal(signum)
+            if handler is not None:                  # None: set outside Python, leave it alone
+                signal.signal(signum, hold)
+                previous[signum] = handler
+    except ValueError:                               # not the main thread
+        pass
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in dict.fromkeys(held):
+            signal.raise_signal(signum)              # through the handler restored: may raise here
 
 
 def _stop(process) -> None:
+    if getattr(process, "_popen", None) is None:     # never started
+        return
     if process.is_alive():
         try:
             os.kill(process.pid, signal.SIGKILL)
@@ -130,14 +175,17 @@ def _stop(process) -> None:
 
 
 class _ClaimChild:
-    """One claim's checks running in a forked child, with its pipe, budget and results so far."""
+    """One claim's checks running in a forked child, with its pipe, budget and results so far.
+
+    Create it inside :func:`_signals_held` and register it before the block ends, so that a
+    Ctrl-C is raised only once the child can be found and killed."""
 
     def __init__(self, claim: Claim, context: CheckContext, timeout: float):
         fork = multiprocessing.get_context("fork")
         self.claim = claim
         self.timeout = timeout
         self.receive, send = fork.Pipe(duplex=False)
-        self.process = fork.Process(target=_child, args=(claim.checks, context, send), daemon=True,
+        self.process = fork.Process(target=_child, args=(claim.checks, context, send, os.getpid()), daemon=True,
                                     name=f"dqverify {claim.id}")
         self.results: dict[int, CheckResult] = {}
         self.problem = ""
@@ -200,14 +248,18 @@ def _run_forked(claim: Claim, context: CheckContext, timeout: float) -> tuple[li
 
     Returns the results (one per check) and, when the budget was exceeded or the child died,
     the reason; checks that did not finish are INCONCLUSIVE."""
-    child = _ClaimChild(claim, context, timeout)
+    child = None
     try:
+        with _signals_held():
+            child = _ClaimChild(claim, context, timeout)
         while not child.finished:
             if child.receive.poll(child.remaining()):
                 child.receive_ready()
             child.check_budget()
     finally:
-        results = child.close()
+        if child is not None:
+            with _signals_held():                        # a second Ctrl-C waits until the child is killed
+                results = child.close()
     return results, child.problem
 
 
@@ -383,7 +435,8 @@ def _run_parallel(ordered: list[Claim], context: CheckContext, timeout: float, j
                 index, claim = pending.pop()
                 if progress:
                     progress(claim, index, len(ordered))
-                active.append(_ClaimChild(claim, context, timeout))
+                with _signals_held():                    # registered before a Ctrl-C can be raised
+                    active.append(_ClaimChild(claim, context, timeout))
             budgets = [r for r in (child.remaining() for child in active) if r is not None]
             for connection in wait([child.receive for child in active], min(budgets) if budgets else None):
                 for child in active:
@@ -392,15 +445,17 @@ def _run_parallel(ordered: list[Claim], context: CheckContext, timeout: float, j
             for child in list(active):
                 child.check_budget()
                 if child.finished:
-                    active.remove(child)
-                    outcome = _decide(child.claim, child.close(), child.problem)
+                    results = child.close()
+                    active.remove(child)                 # after close: a Ctrl-C inside it still finds the child
+                    outcome = _decide(child.claim, results, child.problem)
                     outcome.seconds = time.perf_counter() - child.began
                     decided[child.claim.id] = outcome
                     if done:
                         done(outcome)
     finally:
-        for child in active:
-            child.close()
+        with _signals_held():                            # a second Ctrl-C waits until every child is killed
+            for child in active:
+                child.close()
 
 
 def _git_revision() -> str:

@@ -30,6 +30,7 @@ from dqverify.cli.main import main as cli_main
 from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
 from dqverify.proofs.registry import Registry
 from dqverify.reports.mathml import statement_tex, tex_is_safe
+from tests.signals_support import END_TIMEOUT, interrupt_a_running_check
 
 ROOT = Path(__file__).resolve().parent.parent
 EX42 = ROOT / "examples" / "axyb-ex4.2.txt"
@@ -589,33 +590,46 @@ def test_unbounded_arguments_are_capped(argv, words, tmp_path, capsys):
     assert not (tmp_path / "D").exists()              # no partial corpus that later exports refuse
 
 
-@pytest.mark.parametrize("delay", [0.0, 0.05, 0.15, 0.3])
-def test_ctrl_c_during_start_up_exits_130(delay):
-    """Reproducer: Ctrl-C in the first 0.3 s gave a KeyboardInterrupt traceback and exit -2.
+@pytest.mark.parametrize("after, delay", [
+    ("dqverify.cli.main", 0.0), ("dqverify.cli.main", 0.05), ("dqverify.cli.main", 0.15),
+    ("dqverify.cli.main", 0.3),
+    # inside gmpy2's import (its PyRun_String imports importlib.metadata), under mpmath's bare
+    # `except:`: before the fix this Ctrl-C was lost every time and the check ran to the end
+    ("importlib.metadata._adapters", 0.0),
+])
+def test_ctrl_c_during_start_up_exits_130(after, delay):
+    """Reproducer: Ctrl-C in the first 0.3 s gave a KeyboardInterrupt traceback and exit -2;
+    under load it also printed the one-line message and still ended killed by SIGINT (-2), or
+    was lost and the check completed.
 
     ``-X importtime`` reports each import as it finishes; the signal is sent ``delay`` seconds
-    after dqverify.cli.main is imported, i.e. while the sub-commands (SymPy, numpy, rich) load,
-    however slow the machine is."""
-    process = subprocess.Popen([sys.executable, "-X", "importtime", "-m", "dqverify", "check", "--claim",
-                                "axyb:def2.1", "--quick", "--timeout", "0", "--no-progress"], cwd=ROOT,
+    after the import ``after`` finished, i.e. while the sub-commands (SymPy, numpy, rich) load,
+    however slow the machine is.  The command checks a whole paper (tens of seconds), so it is
+    always still running when the signal arrives: a signal that is lost shows as a timeout."""
+    process = subprocess.Popen([sys.executable, "-X", "importtime", "-m", "dqverify", "check", "--paper", "axyb",
+                                "--quick", "--timeout", "0", "--no-progress"], cwd=ROOT,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    lines = []
-    for line in process.stderr:
-        lines.append(line)
-        if line.rstrip().endswith("| dqverify.cli.main"):
-            break
-    time.sleep(delay)
-    process.send_signal(signal.SIGINT)
-    out, rest = process.communicate(timeout=60)
+    try:
+        lines = []
+        for line in process.stderr:
+            lines.append(line)
+            if line.startswith("import time:") and line.rsplit("|", 1)[-1].strip() == after:
+                break
+        else:                                    # a property of the installed packages, not of dqverify
+            pytest.skip(f"{after} is not imported while dqverify starts here")
+        time.sleep(delay)
+        process.send_signal(signal.SIGINT)
+        try:
+            out, rest = process.communicate(timeout=END_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"the Ctrl-C was lost: the check still runs {END_TIMEOUT} s after it")
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
     err = [line for line in ("".join(lines) + rest).splitlines() if not line.startswith("import time:")]
-    if process.returncode == 0:
-        pytest.skip("the command finished before the signal")    # only on a very fast machine
     assert not any("Traceback" in line for line in err), "\n".join(err)
     assert err == ["dqverify: interrupted; nothing was written"]
-    if process.returncode == -signal.SIGINT:
-        # Known open race (session note of 2026-12-15): under CPU load about 1 run in 5 prints the
-        # one-line message and still ends killed by SIGINT (-2). Idle, it passes every time.
-        pytest.xfail("known start-up Ctrl-C race under load: the message is right, the exit code is -2")
     assert process.returncode == 130
 
 
@@ -782,42 +796,7 @@ def test_sigterm_during_an_atomic_write_leaves_no_temporary(monkeypatch, tmp_pat
 
 def test_sigterm_kills_the_children_and_writes_nothing(tmp_path):
     """Reproducer: `kill -TERM` on `check` left forked children computing under PID 1."""
-    results, pidfile = tmp_path / "r.json", tmp_path / "child.pid"
-    results.write_text("previous results\n")
-    script = textwrap.dedent(f"""
-        import os, sys, time
-        from dqverify.cli import claims as cli_claims
-        from dqverify.cli.main import main as cli_main
-        from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
-        from dqverify.proofs.registry import Registry
-
-        def slow(context):
-            open({str(pidfile)!r}, "w").write(str(os.getpid()))
-            time.sleep(60)
-            return CheckResult("proved", "slept", "exact")
-
-        claim = Claim(id="axyb:slow", title="t", statement="s", expected=Verdict.PROVED,
-                      checks=(Check("sleeps", "exact", slow),))
-        cli_claims.default_registry = lambda: Registry((claim,))
-        sys.exit(cli_main(["check", "--no-progress", "--json", {str(results)!r}]))
-    """)
-    process = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not pidfile.exists() or not pidfile.read_text():
-        assert time.monotonic() < deadline, "the check never started"
-        time.sleep(0.05)
-    child = int(pidfile.read_text())
-    process.send_signal(signal.SIGTERM)
-    out, err = process.communicate(timeout=30)
-    assert process.returncode == 143 and "Traceback" not in err, err
-    assert err.strip().splitlines()[-1] == "dqverify: terminated; nothing was written"
-    assert results.read_text() == "previous results\n"
-    for _ in range(50):
-        if not Path(f"/proc/{child}").exists():
-            break
-        time.sleep(0.1)
-    assert not Path(f"/proc/{child}").exists(), "the child process still runs"
+    interrupt_a_running_check(tmp_path, signal.SIGTERM)
 
 
 # === Minor =======================================================================================

@@ -2,11 +2,11 @@
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import signal
 import subprocess
 import sys
-import textwrap
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -19,9 +19,10 @@ from dqverify.cli import claims as cli_claims
 from dqverify.cli.main import main as cli_main
 from dqverify.proofs.checks import sampled_check
 from dqverify.proofs.junit import junit_xml
-from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
+from dqverify.proofs.model import Check, CheckContext, CheckResult, Claim, Verdict
 from dqverify.proofs.registry import Registry, default_registry
-from dqverify.proofs.runner import RESULTS_SCHEMA
+from dqverify.proofs.runner import RESULTS_SCHEMA, run_claims
+from tests.signals_support import interrupt_a_running_check, running
 
 ROOT = Path(__file__).resolve().parent.parent
 REFUTED = ["axyb:thm3.5", "dqsys:cor3.5", "sdqo:prop3.1"]
@@ -156,42 +157,127 @@ def test_a_bad_timeout_is_a_usage_error(value, capsys):
 
 # --- 2. Ctrl-C -----------------------------------------------------------------------------------
 
-def test_ctrl_c_kills_the_children_exits_130_and_writes_nothing(tmp_path):
-    results, pidfile = tmp_path / "r.json", tmp_path / "child.pid"
-    results.write_text("previous results\n")
-    script = textwrap.dedent(f"""
-        import os, sys, time
-        from dqverify.cli import claims as cli_claims
-        from dqverify.cli.main import main as cli_main
-        from dqverify.proofs.model import Check, CheckResult, Claim, Verdict
-        from dqverify.proofs.registry import Registry
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_ctrl_c_kills_the_children_exits_130_and_writes_nothing(tmp_path, jobs):
+    """Exit code 130, one line, the old results file kept, the child gone (one claim at a time,
+    and in the parallel runner)."""
+    interrupt_a_running_check(tmp_path, signal.SIGINT, jobs=jobs)
 
-        def slow(context):
-            open({str(pidfile)!r}, "w").write(str(os.getpid()))
-            time.sleep(60)
-            return CheckResult("proved", "slept", "exact")
 
-        claim = Claim(id="axyb:slow", title="t", statement="s", expected=Verdict.PROVED,
-                      checks=(Check("sleeps", "exact", slow),))
-        cli_claims.default_registry = lambda: Registry((claim,))
-        sys.exit(cli_main(["check", "--no-progress", "--json", {str(results)!r}]))
-    """)
-    process = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    while not pidfile.exists() or not pidfile.read_text():
-        assert time.monotonic() < deadline, "the check never started"
-        time.sleep(0.05)
-    child = int(pidfile.read_text())
-    process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=30)
-    assert process.returncode == 130
-    assert "Traceback" not in err
-    assert err.strip().splitlines()[-1] == "dqverify: interrupted; nothing was written"
-    assert [line for line in err.splitlines() if line.startswith("dqverify:")] == \
-        ["dqverify: interrupted; nothing was written"]
-    assert results.read_text() == "previous results\n"
-    assert not Path(f"/proc/{child}").exists(), "the child process still runs"
+def _fork_then(monkeypatch, in_parent=None, in_child=None):
+    """Make ``os.fork`` (as multiprocessing calls it) run ``in_parent`` / ``in_child`` right after
+    the fork, where CPython runs the at-fork hooks."""
+    real_fork = os.fork
+
+    def fork():
+        pid = real_fork()
+        if pid == 0 and in_child:
+            try:
+                in_child()
+            except BaseException:                # never let a forked copy of pytest run on
+                os._exit(3)
+        elif pid and in_parent:
+            in_parent()
+        return pid
+    monkeypatch.setattr(os, "fork", fork)
+
+
+def _ctrl_c_inside_an_at_fork_hook(swallowed):
+    """Ctrl-C arriving while the parent forks: CPython runs ``logging``'s at-fork hook first, and a
+    KeyboardInterrupt raised there is only printed, then lost (issue #19: the parent then waited
+    for the claim).  Here the hook is played by a ``try``/``except`` that records what it catches."""
+    def hook():
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(100_000):             # bytecode: the handler runs here unless held
+                pass
+        except KeyboardInterrupt:
+            swallowed.append(True)
+    return hook
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_ctrl_c_during_the_fork_is_raised_after_the_child_is_registered(monkeypatch, tmp_path, jobs):
+    pidfile = tmp_path / "child.pid"
+
+    def slow(context):
+        pidfile.write_text(str(os.getpid()))
+        time.sleep(60)
+        return CheckResult("proved", "slept", "exact")
+    swallowed: list[bool] = []
+    _fork_then(monkeypatch, in_parent=_ctrl_c_inside_an_at_fork_hook(swallowed))
+    claims = [_claim("axyb:slow", Check("sleeps", "exact", slow)), _claim("axyb:slow2", Check("sleeps", "exact", slow))]
+    began = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run_claims(_fake_registry(*claims), claims, CheckContext(), timeout=300, jobs=jobs)
+    assert not swallowed, "the Ctrl-C was raised inside the fork's hooks"
+    assert time.monotonic() - began < 50, "the Ctrl-C waited for the claim"
+    assert not multiprocessing.active_children()
+    if pidfile.exists():
+        pid = int(pidfile.read_text())
+        for _ in range(100):
+            if not running(pid):
+                break
+            time.sleep(0.05)
+        assert not running(pid), "the child process still runs"
+
+
+def test_a_ctrl_c_that_reaches_a_new_child_does_not_break_it(monkeypatch):
+    """A terminal sends Ctrl-C to the whole process group: a child that gets it before it
+    installed its own handlers must not die with a traceback (the parent alone decides)."""
+    def ctrl_c():
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(100_000):                 # bytecode: the handler runs here unless held
+            pass
+    _fork_then(monkeypatch, in_child=ctrl_c)
+    claims = [_claim("axyb:fast", Check("at once", "exact", _fast))]
+    run = run_claims(_fake_registry(*claims), claims, CheckContext(), timeout=60, jobs=1)
+    assert [o.verdict for o in run.outcomes] == [Verdict.PROVED], run.outcomes[0].decision.reason
+
+
+def test_signals_held_are_raised_at_the_end_of_the_block_through_their_handlers():
+    from dqverify.proofs.runner import _signals_held
+
+    reached = []
+    with pytest.raises(KeyboardInterrupt):
+        with _signals_held():
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(100_000):
+                pass
+            reached.append(True)
+    assert reached and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with _signals_held():                            # nothing held: nothing raised
+        pass
+
+
+def test_a_ctrl_c_while_the_command_line_loads_is_raised_once_it_has_loaded(monkeypatch, capsys):
+    """Issue #19: a Ctrl-C during start-up landed inside third-party imports, where mpmath's bare
+    ``except:`` around ``import gmpy2`` swallowed it (the check then ran to the end) and gmpy2's
+    PyRun_String left CPython's "unhandled KeyboardInterrupt" flag set (exit code -2 after the
+    message).  The command line holds signals while it loads and raises them afterwards."""
+    from dqverify.cli import check as check_cli
+    from dqverify.cli import main as main_module
+
+    real_build_parser = main_module.build_parser
+
+    def loading():
+        try:                                     # like mpmath's import of gmpy2
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(100_000):
+                pass
+        except:                                  # noqa: E722 - the point of the test
+            pytest.fail("the Ctrl-C was raised inside the imports")
+        return real_build_parser()
+
+    def must_not_run(args):
+        raise AssertionError("the command ran after the Ctrl-C")
+    monkeypatch.setattr(main_module, "build_parser", loading)
+    monkeypatch.setattr(check_cli, "run", must_not_run)
+    capsys.readouterr()
+    assert cli_main(["check", "--claim", "axyb:def2.1", "--quick"]) == 130
+    assert capsys.readouterr().err == "dqverify: interrupted; nothing was written\n"
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
 
 
 # --- 3. replay -----------------------------------------------------------------------------------
