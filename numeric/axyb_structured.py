@@ -43,11 +43,15 @@ quaternion matrix products only, O(n^3) work per step.
    (mp without an exactly diagonal D: unpreconditioned LSQR throughout.)  ``maxiter`` bounds
    each phase.
 
-The Hermitian problem (Algorithm 4.3, corrected: minimal F^R-norm Hermitian least-squares
-solution) runs unpreconditioned LSQR in the SVD coordinates (:class:`HermitianStructured`);
-iterates stay Hermitian, and the limit is ``(M P)^+ c``.  Its operator is ill-conditioned by
-its geometry, not by scaling (docs/DESIGN.md, structured-solver notes), so it needs many
-iterations at large n; it says so (``converged``) rather than returning a silent answer.
+The Hermitian problem (Algorithm 4.3, corrected (11): minimal F^R-norm Hermitian least-squares
+solution).  float64 with an invertible B_st and full-column-rank standard map: right-preconditioned
+LSQR with :class:`HermitianEigen`, an exact least-squares solver built from the eigenbasis of
+``G = B_st^H A_st`` (the consistent part, diagonal there), the 2n-dimensional cokernel in closed
+form, and Woodbury for the dual coupling; M then has full column rank, so the least-squares
+solution is unique and the right factor cannot change it.  Otherwise (rank-deficient standard
+parts, mp) unpreconditioned LSQR in the SVD coordinates (:class:`HermitianStructured`), whose
+iterates stay Hermitian and whose limit is ``(M P)^+ c``; it needs many iterations at large n and
+says so (``converged``) rather than returning a silent answer.
 
 Every solve reports, in ``details``: ``converged`` (the true residuals of the original system
 pass LSQR's tests S1 or S2 at ``100 tol``), ``iterations`` (all phases), ``relative_residual``
@@ -781,8 +785,8 @@ class HermitianStructured:
     unitaries ``W_X = V_A^H V_B``, ``W_Y = U_A^H U_B``; its adjoint ends in ``herm`` on each part.
     Both changes of coordinates are orthogonal, so LSQR from 0 on ``F`` converges to the same
     minimal-norm Hermitian least-squares solution ``(M P)^+ c`` as on ``(X, Y) -> A herm(X) - herm(Y) B``;
-    each product is one BLAS call (:class:`_Multiplier`).  No preconditioner: see the notes on the
-    Hermitian problem in docs/DESIGN.md for what was measured.
+    each product is one BLAS call (:class:`_Multiplier`).  No preconditioner: this is the route
+    where :class:`HermitianEigen` does not apply (docs/DESIGN.md, the Hermitian notes).
     """
 
     def __init__(self, A: DQMatrix, B: DQMatrix, C: DQMatrix):
@@ -848,8 +852,341 @@ class HermitianStructured:
         return DQMatrix(_herm(tier, X), tier), DQMatrix(_herm(tier, Y), tier)
 
 
+# --- the Hermitian problem at scale: an O(n^3)-per-application pseudoinverse (issue #15) -----------
+#
+# Quaternion matrices are held as complex pairs ``Q = Q1 + Q2 j`` (component order 1, i, j, k of
+# dqverify.conventions: ``Q1 = Q_1 + Q_i i``, ``Q2 = Q_j + Q_k i``), arrays of shape (..., 2, rows, cols).
+# Then ``(P1 + P2 j)(R1 + R2 j) = (P1 R1 - P2 conj R2) + (P1 R2 + P2 conj R1) j`` is four complex BLAS
+# products, and a complex scalar on the right is conjugated on the j part.
+
+def _pair(components: np.ndarray) -> np.ndarray:
+    q = np.asarray(components, dtype=np.float64)
+    return np.stack([q[0] + 1j * q[1], q[2] + 1j * q[3]])
+
+
+def _unpair(P: np.ndarray) -> np.ndarray:
+    return np.stack([P[0].real, P[0].imag, P[1].real, P[1].imag])
+
+
+def _mm(P: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Complex product, a batch against one fixed matrix as a single BLAS call."""
+    if P.ndim == 2 and R.ndim == 3:
+        k, n, m = R.shape
+        out = P @ np.ascontiguousarray(R.transpose(1, 0, 2)).reshape(n, k * m)
+        return out.reshape(P.shape[0], k, m).transpose(1, 0, 2)
+    if R.ndim == 2 and P.ndim == 3:
+        k, n, m = P.shape
+        return (np.ascontiguousarray(P).reshape(k * n, m) @ R).reshape(k, n, R.shape[1])
+    return P @ R
+
+
+def _pmul(P: np.ndarray, R: np.ndarray) -> np.ndarray:
+    P1, P2, R1, R2 = P[..., 0, :, :], P[..., 1, :, :], R[..., 0, :, :], R[..., 1, :, :]
+    return np.stack([_mm(P1, R1) - _mm(P2, R2.conj()), _mm(P1, R2) + _mm(P2, R1.conj())], axis=-3)
+
+
+def _emul(P: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Entrywise quaternion product of pair arrays."""
+    P1, P2, R1, R2 = P[..., 0, :, :], P[..., 1, :, :], R[..., 0, :, :], R[..., 1, :, :]
+    return np.stack([P1 * R1 - P2 * R2.conj(), P1 * R2 + P2 * R1.conj()], axis=-3)
+
+
+def _pH(P: np.ndarray) -> np.ndarray:
+    return np.stack([np.swapaxes(P[..., 0, :, :], -1, -2).conj(), -np.swapaxes(P[..., 1, :, :], -1, -2)], axis=-3)
+
+
+def _pherm(P: np.ndarray) -> np.ndarray:
+    return 0.5 * (P + _pH(P))
+
+
+def _chi(P: np.ndarray) -> np.ndarray:
+    """Complex adjoint for the embedding ``x1 + x2 j -> (x1; conj x2)``."""
+    return np.block([[P[0], -P[1]], [P[1].conj(), P[0].conj()]])
+
+
+def _unchi(M: np.ndarray) -> np.ndarray:
+    n = M.shape[0] // 2
+    return np.stack([M[:n, :n], -M[:n, n:]])
+
+
+def _outer_sum(terms) -> np.ndarray:
+    """``sum_t c_t U_t[:, l] q_t[l] W_t[l, :]`` for every l: rank-one quaternion matrices, (N, 2, n, n)."""
+    out = 0
+    for c, U, q, W in terms:
+        Uq = _emul(U, q[:, None, :])
+        U1, U2 = Uq[0].T[:, :, None], Uq[1].T[:, :, None]
+        W1, W2 = W[0][:, None, :], W[1][:, None, :]
+        out = out + c * np.stack([U1 * W1 - U2 * W2.conj(), U1 * W2 + U2 * W1.conj()], axis=1)
+    return out
+
+
+class _NotApplicable(Exception):
+    """The eigenbasis pseudoinverse needs an invertible B_st and a G = B_st^H A_st whose complex
+    adjoint splits its eigenvalues into n above and n below the real axis."""
+
+
+class HermitianEigen:
+    """Exact least-squares solver of the Hermitian problem (Algorithm 4.3, corrected (11); Theorem
+    3.6), float64, built from the standard parts' eigenbasis; used as a right preconditioner.
+
+    Unknowns ``z = (X0, X1, Y0, Y1)`` (Hermitian quaternion matrices), residual ``(R0, R1)``;
+    ``M z = (M0(X0, Y0), M0(X1, Y1) + M1(X0, Y0))`` with ``M0(X, Y) = A_st X - Y B_st`` and
+    ``M1(X, Y) = A_I X - Y B_I`` (the dual part of AX - YB, paper axyb Section 3).
+
+    * ``M0^+`` (``L P0``).  On the range of M0, ``A X - Y B = E`` gives
+      ``G X - X G^H = B^H E - E^H B`` (``G = B^H A``, the standard parts).  With ``G V = V Lambda``
+      (quaternion eigenvectors from the complex adjoint, ``Lambda`` complex, Im > 0) and
+      ``X^ = V^-1 X V^-H`` this is ``lambda_i X^1_ij - X^1_ij conj(lambda_j)`` on the complex part and
+      ``(lambda_i - lambda_j) X^2_ij`` on the j part (``L``: divide, then ``Y = (A X - E) B^-1``).
+      The cokernel of M0 (``herm(A^H R) = herm(R B^H) = 0``) is ``R = (B V^-H) diag(b) j V^-1``,
+      2n real dimensions, so ``P0 = I - Q Q^T`` is explicit (``Q`` from the closed-form Gram matrix
+      of that basis).  M0 has full column rank here, so ``M0^+ = L P0``.
+    * The dual coupling.  ``z1 = M0^+ (c1 - M1 z0)`` leaves ``min ||M0 z0 - c0||^2 +
+      ||Q^T (c1 - M1 z0)||^2``: in ``u = M0 z0`` that is ``(I + Z Z^T) u = P0 c0 + Z Q^T c1`` with
+      ``Z = M0^+T M1^T Q`` (2n columns, built from rank-one pieces), solved by Woodbury with the
+      2n x 2n ``K = I + Z^T Z``.  :meth:`T` is that solution map, ``T ~ M^+``.
+    """
+
+    def __init__(self, A: DQMatrix, B: DQMatrix, chunk: int = 64):
+        A0, A1, B0, B1 = (_pair(np.asarray(q)) for q in (A.data[:4], A.data[4:], B.data[:4], B.data[4:]))
+        n = self.n = A0.shape[-1]
+        N = 2 * n
+        self.A0, self.A1, self.B0, self.B1 = A0, A1, B0, B1
+        self.A0h, self.A1h, self.B0h, self.B1h = _pH(A0), _pH(A1), _pH(B0), _pH(B1)
+        chiB = _chi(B0)
+        if not np.isfinite(chiB).all() or np.linalg.cond(chiB) > 1e10:
+            raise _NotApplicable("B_st is singular or ill-conditioned")
+        self.Binv = _unchi(np.linalg.inv(chiB))
+        self.BinvH = _pH(self.Binv)
+        G = _pmul(self.B0h, A0)
+        lam, W = np.linalg.eig(_chi(G))
+        order = np.argsort(-lam.imag)
+        scale = max(float(np.abs(lam).max(initial=0.0)), 1e-300)
+        if not (lam[order[n - 1]].imag > 1e-8 * scale and lam[order[n]].imag < -1e-8 * scale):
+            raise _NotApplicable("G = B_st^H A_st has (nearly) real eigenvalues: M0 is (nearly) rank-deficient")
+        top = order[:n]
+        lam = lam[top]
+        V = np.stack([W[:n, top], W[n:, top].conj()])
+        V = V / np.sqrt(np.sum(np.abs(V) ** 2, axis=(0, 1)))[None, None, :]
+        chiV = _chi(V)
+        if np.linalg.cond(chiV) > 1e8:
+            raise _NotApplicable("ill-conditioned eigenbasis")
+        self.lam, self.V = lam, V
+        self.Vinv = _unchi(np.linalg.inv(chiV))
+        self.VH, self.VinvH = _pH(V), _pH(self.Vinv)
+        self.F = _pmul(self.Vinv, self.B0h)                         # V^-1 B^H
+        self.FH = _pH(self.F)
+        d2 = lam[:, None] - lam[None, :]
+        np.fill_diagonal(d2, 1.0)
+        self.g1 = 1.0 / (lam[:, None] - lam.conj()[None, :])
+        self.g2 = 1.0 / d2
+        np.fill_diagonal(self.g2, 0.0)                              # the cokernel (j part of the diagonal)
+        self.Pm = _pmul(B0, self.VinvH)                             # B V^-H: cokernel R(b) = Pm diag(b) j V^-1
+        self.PmH = _pH(self.Pm)
+        gamma = self._gram(_pmul(self.PmH, self.Pm), _pmul(self.Vinv, self.VinvH))
+        try:
+            self.Lc = np.linalg.cholesky(0.5 * (gamma + gamma.T))
+        except np.linalg.LinAlgError as exc:
+            raise _NotApplicable("cokernel basis degenerate") from exc
+        self.gamma_inv = np.linalg.inv(gamma)
+        self.Linv = np.linalg.inv(self.Lc)                          # Q = R-basis(Linv^T), orthonormal
+        # explicit cokernel basis (rank one each) and the raw columns M0^+T M1^T R_l, then projected
+        idx = np.concatenate([np.arange(n), np.arange(n)])
+        betas = np.concatenate([np.ones(n), 1j * np.ones(n)])
+        zero = np.zeros(N, complex)
+        bj, bjH = np.stack([zero, betas]), np.stack([zero, -betas])    # beta j and (beta j)^H
+        P, Rr = self.Pm[:, :, idx], self.Vinv[:, idx, :]
+        basis = _outer_sum([(1.0, P, bj, Rr)])
+        SB = _pmul(self.Vinv, self.B1h)                             # rows s_l = r_l B_I^H
+        TB = _pmul(SB, self.BinvH)                                   # rows t_l = s_l B^-H (B^-1 p_l = r_l^H)
+        aA = _pmul(self.A1h, self.Pm)                                # columns a_l = A_I^H p_l
+        left = lambda U: _pmul(self.VH, U)
+        right = lambda Wr: _pmul(Wr, self.V)
+        gx = [(0.5, left(aA[:, :, idx]), bj, right(Rr)), (0.5, left(_pH(self.Vinv)[:, :, idx]), bjH, right(_pH(aA)[:, idx, :])),
+              (-0.25, left(_pmul(self.A0h, self.Pm)[:, :, idx]), bj, right(TB[:, idx, :])),
+              (-0.25, left(_pmul(self.A0h, _pH(SB))[:, :, idx]), bjH, right(Rr)),
+              (-0.25, left(_pH(TB)[:, :, idx]), bjH, right(_pmul(self.PmH, A0)[:, idx, :])),
+              (-0.25, left(_pH(self.Vinv)[:, :, idx]), bj, right(_pmul(SB, A0)[:, idx, :]))]
+        yb = [(0.5, P, bj, TB[:, idx, :]), (0.5, _pH(SB)[:, :, idx], bjH, Rr)]
+        raw = np.empty((N, 2, n, n), complex)
+        g1c, g2c = self.g1.conj(), self.g2.conj()
+        for s in range(0, N, chunk):
+            part = slice(s, s + chunk)
+            cut = lambda terms: [(c, U[:, :, part], q[:, part], Wr[:, part, :]) for c, U, q, Wr in terms]
+            gXh = _outer_sum(cut(gx))
+            Sp = np.stack([gXh[:, 0] * g1c, gXh[:, 1] * g2c], axis=1)
+            raw[part] = _pmul(_pmul(self.FH, Sp - _pH(Sp)), self.Vinv) + _outer_sum(cut(yb))
+        real = lambda Z: Z.reshape(N, -1).view(np.float64)
+        coefficients = real(basis) @ real(raw).T                    # <R_l, raw_k>
+        projected = real(raw) - (self.gamma_inv @ coefficients).T @ real(basis)
+        Z = self.Linv @ projected                                    # Z_k = P0 sum_l raw_l Linv_kl
+        K = np.eye(N) + Z @ Z.T
+        try:
+            self.Kc = np.linalg.cholesky(K)
+        except np.linalg.LinAlgError as exc:
+            raise _NotApplicable("capacitance matrix not positive definite") from exc
+        self.Z = Z                                                   # (2n, 8 n^2) real view of 2n pair matrices
+        for value in vars(self).values():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+        self._frozen = True
+
+    def __setattr__(self, name, value):
+        if getattr(self, "_frozen", False):
+            raise AttributeError(f"{type(self).__name__} is immutable")
+        object.__setattr__(self, name, value)
+
+    def _gram(self, Gp: np.ndarray, Gv: np.ndarray) -> np.ndarray:
+        """``<R(b), R(b')>`` for the cokernel basis: ``Gp_kl (beta j) Gv_lk`` (j part), in closed form."""
+        GvT = np.stack([Gv[0].T, Gv[1].T])
+        cols = []
+        for beta in (1.0, 1j):
+            t = np.stack([-Gp[1] * np.conj(beta), Gp[0] * beta])     # Gp (beta j), entrywise
+            m2 = t[0] * GvT[1] + t[1] * GvT[0].conj()
+            cols.append(np.concatenate([m2.real, m2.imag]))
+        return np.concatenate(cols, axis=1)
+
+    # --- pieces ---------------------------------------------------------------------------------
+    def coef(self, E: np.ndarray) -> np.ndarray:
+        """``(<R_l, E>)_l`` for the raw cokernel basis ``R_l`` (real 2n-vector)."""
+        W = _pmul(self.PmH, E)
+        w = (np.einsum('kj,jk->k', W[0], self.VinvH[1]) + np.einsum('kj,jk->k', W[1], self.VinvH[0].conj()))
+        return np.concatenate([w.real, w.imag])
+
+    def basis(self, coefficients: np.ndarray) -> np.ndarray:
+        n = self.n
+        b = (coefficients[:n] + 1j * coefficients[n:])[None, :]
+        return _pmul(np.stack([-self.Pm[1] * b.conj(), self.Pm[0] * b]), self.Vinv)
+
+    def P0(self, E: np.ndarray) -> np.ndarray:
+        return E - self.basis(self.gamma_inv @ self.coef(E))
+
+    def L(self, E: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        T = _pmul(_pmul(self.F, E), self.VinvH)
+        S = T - _pH(T)
+        Xh = np.stack([S[0] * self.g1, S[1] * self.g2])
+        X = _pherm(_pmul(_pmul(self.V, Xh), self.VH))
+        return X, _pherm(_pmul(_pmul(self.A0, X) - E, self.Binv))
+
+    def LT(self, Xp: np.ndarray, Yp: np.ndarray) -> np.ndarray:
+        YB = _pmul(Yp, self.BinvH)
+        gXh = _pmul(_pmul(self.VH, Xp + _pherm(_pmul(self.A0h, YB))), self.V)
+        Sp = np.stack([gXh[0] * self.g1.conj(), gXh[1] * self.g2.conj()])
+        return _pmul(_pmul(self.FH, Sp - _pH(Sp)), self.Vinv) - YB
+
+    def M1(self, X, Y):
+        return _pmul(self.A1, X) - _pmul(Y, self.B1)
+
+    def M1T(self, R):
+        return _pherm(_pmul(self.A1h, R)), -_pherm(_pmul(R, self.B1h))
+
+    def _woodbury(self, U: np.ndarray) -> np.ndarray:
+        import scipy.linalg
+        flat = U.reshape(-1).view(np.float64)
+        coeffs = scipy.linalg.cho_solve((self.Kc, True), self.Z @ flat)
+        return U - (coeffs @ self.Z).view(complex).reshape(U.shape)
+
+    # --- the full map on flat real vectors ------------------------------------------------------
+    def split_z(self, z):
+        return z.view(complex).reshape(4, 2, self.n, self.n)
+
+    def split_r(self, r):
+        return r.view(complex).reshape(2, 2, self.n, self.n)
+
+    @staticmethod
+    def join(*parts) -> np.ndarray:
+        return np.concatenate([np.ascontiguousarray(p).ravel() for p in parts]).view(np.float64)
+
+    def rhs(self, C: DQMatrix) -> np.ndarray:
+        return self.join(_pair(np.asarray(C.data[:4])), _pair(np.asarray(C.data[4:])))
+
+    def apply(self, z):
+        X0, X1, Y0, Y1 = self.split_z(z)
+        return self.join(_pmul(self.A0, X0) - _pmul(Y0, self.B0),
+                         _pmul(self.A0, X1) - _pmul(Y1, self.B0) + self.M1(X0, Y0))
+
+    def apply_adjoint(self, r):
+        R0, R1 = self.split_r(r)
+        u, v = self.M1T(R1)
+        return self.join(_pherm(_pmul(self.A0h, R0)) + u, _pherm(_pmul(self.A0h, R1)),
+                         -_pherm(_pmul(R0, self.B0h)) + v, -_pherm(_pmul(R1, self.B0h)))
+
+    def T(self, r):
+        """``~ M^+ r``: Woodbury for the standard unknowns, then ``z1 = M0^+ (c1 - M1 z0)``."""
+        c0, c1 = self.split_r(r)
+        d = self.Linv @ self.coef(c1)
+        u = self._woodbury(self.P0(c0) + (d @ self.Z).view(complex).reshape(c0.shape))
+        X0, Y0 = self.L(self.P0(u))
+        X1, Y1 = self.L(self.P0(c1 - self.M1(X0, Y0)))
+        return self.join(X0, X1, Y0, Y1)
+
+    def T_adjoint(self, z):
+        X0, X1, Y0, Y1 = self.split_z(z)
+        e1 = self.P0(self.LT(X1, Y1))
+        mx, my = self.M1T(e1)
+        rp = self._woodbury(self.P0(self.LT(X0 - mx, Y0 - my)))
+        coeffs = self.Z @ rp.reshape(-1).view(np.float64)
+        return self.join(self.P0(rp), e1 + self.basis(self.Linv.T @ coeffs))
+
+    def unknowns(self, z) -> tuple[DQMatrix, DQMatrix]:
+        X0, X1, Y0, Y1 = (_pherm(P) for P in self.split_z(z))
+        X = np.concatenate([_unpair(X0), _unpair(X1)])
+        Y = np.concatenate([_unpair(Y0), _unpair(Y1)])
+        return DQMatrix(X, FLOAT64), DQMatrix(Y, FLOAT64)
+
+
+def _solve_hermitian_eigen(A, B, C, tol, maxiter):
+    """Right-preconditioned LSQR on ``M T`` (``T ~ M^+`` of :class:`HermitianEigen`), ``z = T w``,
+    then LSQR on ``M T`` again on the recomputed residual while the true residuals of the
+    original system improve.  M has full column rank here (M0 does, and M is block triangular
+    with M0 on the diagonal), so the least-squares solution is unique: it is the minimal-norm
+    one of corrected (11), and which right factor was used does not matter."""
+    tier = A.tier
+    H = HermitianEigen(A, B)
+    c = H.rhs(C)
+    apply_r = lambda w: H.apply(H.T(w))
+    adjoint_r = lambda r: H.T_adjoint(H.apply_adjoint(r))
+    norm_cache: list = []
+
+    def norm_m() -> float:
+        if not norm_cache:
+            norm_cache.append(_operator_norm(tier, H.apply, H.apply_adjoint, _power_start(tier, H.apply_adjoint(c))))
+        return norm_cache[0]
+
+    run = lsqr(tier, apply_r, adjoint_r, c, tol=tol, maxiter=maxiter)
+    runs = [("right-preconditioned LSQR (eigenbasis pseudoinverse of the standard Hermitian map)", run)]
+    z = H.T(run.x)
+    check = _optimality(tier, H.apply, H.apply_adjoint, c, z, norm_m)
+    accepted, reason = _accept(check, tol)
+    for _round in range(3):
+        if accepted:
+            break
+        previous = check["normal_norm"]
+        step = lsqr(tier, apply_r, adjoint_r, check["residual"], tol=tol, maxiter=maxiter)
+        runs.append(("right-preconditioned LSQR refinement on the residual", step))
+        trial = z + H.T(step.x)
+        trial_check = _optimality(tier, H.apply, H.apply_adjoint, c, trial, norm_m)
+        if trial_check["normal_norm"] >= previous:
+            break                                         # at the rounding floor: keep the better iterate
+        z, check = trial, trial_check
+        accepted, reason = _accept(check, tol)
+    X, Y = H.unknowns(z)
+    strategy = ("right-preconditioned LSQR on M T, T the exact least-squares solver from the eigenbasis of "
+                "G = B_st^H A_st and the 2n-dimensional cokernel (Woodbury for the dual coupling)")
+    details = {"preconditioned": True, "hermitian_method": "eigenbasis",
+               "phases": [{"method": name, "iterations": r.iterations, "converged": r.converged,
+                           "stop_reason": r.reason} for name, r in runs]}
+    return _Run(runs, accepted, reason, check), X, Y, strategy, details
+
+
 def _solve_hermitian(A, B, C, tol, maxiter):
     tier = A.tier
+    fallback = None
+    if tier.native:
+        try:
+            return _solve_hermitian_eigen(A, B, C, tol, min(maxiter, 200))
+        except _NotApplicable as exc:
+            fallback = str(exc)
     H = HermitianStructured(A, B, C)
     c = H.c
     norm_m = lambda: _operator_norm(tier, H.apply, H.apply_adjoint, _power_start(tier, H.apply_adjoint(c)))
@@ -858,8 +1195,10 @@ def _solve_hermitian(A, B, C, tol, maxiter):
     accepted, reason = _accept(check, tol)
     X, Y = H.unknowns(run.x)
     runs = [("unpreconditioned LSQR on the Hermitian subspace (SVD coordinates)", run)]
-    details = {"preconditioned": False,
+    details = {"preconditioned": False, "hermitian_method": "unpreconditioned",
                "phases": [{"method": name, "iterations": r.iterations, "converged": r.converged,
                            "stop_reason": r.reason} for name, r in runs]}
+    if fallback:
+        details["eigenbasis_not_used"] = fallback
     return _Run(runs, accepted and run.converged, reason if run.converged else run.reason, check), X, Y, \
         runs[0][0], details

@@ -21,21 +21,43 @@ Which system is refined (the minimal-norm property must survive rounding)
       When M is onto (the float64 structured solver reports the standard parts onto: the
       system is consistent), ``(M^T M)^+ h = M^+ r`` and one solve is saved.
 
+The exact state, updated by linearity
+    Each float64 correction ``dw`` is rounded to 60 bits relative to its own largest entry
+    (``dW``, integers below 2^60; the rounding is one more error the next step corrects) and
+    ``dz = M^T dW`` (``P M^T dW``), ``z += dz``, ``r -= M dz`` are exact.  So ``z = M^T W`` and
+    ``r = c - M z`` hold exactly at every step without recomputing them from ``W``: the products
+    are with the small integers of ``dW`` and ``dz``, and the integers of ``r`` stay small
+    because ``r`` is (its denominator grows, its numerators do not).  The gradient ``M^T r`` is
+    computed only where it is used: every step of the least-squares paths, and on the onto path
+    only once the corrections say the digits are reached (the convergence test).  Float64 data
+    are read exactly from their mantissas and exponents (no rational conversion per entry), and
+    the mp output is rounded once from ``mantissa 2^-k``.
+
 Float64 corrections (module :mod:`numeric.axyb_structured` and :mod:`numeric.dqsys_structured`,
 called, not copied)
     * general: ``M^+`` is :func:`numeric.axyb_structured.solve_axyb_structured`; ``(M^T)^+`` is a
       least-squares problem of the form ``A' W = B', W C' = D'`` (``M^T w = (J A^H J w, -J (J w) B^H)``
       with ``J`` the swap of the standard and dual parts), solved by
-      :func:`numeric.dqsys_structured.solve_dqsys_structured`.  ``dz = M^+ (M^T)^+ h``.
-    * Hermitian, ``8n^2 - 4n <= DENSE_HERMITIAN_MAX`` coordinates: the float64 real system in an
-      orthonormal basis of the Hermitian pairs, ``N``, and the eigendecomposition of ``N^T N``
-      (small eigenvalues cut: rank-deficient problems keep their minimal norm through ``w``).
-      ``dw = N V L^-2 V^T (Q^T h)``, so that ``P M^T dw = (N^T N)^+ h``.
-    * Hermitian, larger: ``dz = S_H (M_H^T)^+ h`` with ``S_H`` the structured Hermitian solver and
-      ``(M_H^T)^+`` an unpreconditioned float64 LSQR on the transposed operator; ``z`` is refined
-      directly (full column rank, the generic case; a rank-deficient large problem is not
-      supported: the refinement then reports that it did not converge).  Its speed is that of
-      the Hermitian float64 solver, which does not converge at n >= 24 at the time of writing.
+      :func:`numeric.dqsys_structured.solve_dqsys_structured`.  ``dz = M^+ (M^T)^+ h``.  Both at
+      tolerance :data:`INNER_TOL` (4 eps): 13-14 digits per step, 50 digits in 4 corrections.
+    * Hermitian, generic (``B_st`` invertible, the eigenvalues of ``B_st^H A_st`` off the real axis:
+      the problem has full column rank): ``dz = (P M^T M P)^{-1} h`` by float64 conjugate gradients
+      right-preconditioned by the eigenbasis least-squares solver ``T ~ M^+`` of
+      :class:`numeric.axyb_structured.HermitianEigen` (built once; ``T^T F^T F T`` is nearly a
+      projector, so 2 CG iterations per step; one solve per step, no transposed solve).  ``z`` is
+      refined directly: with full column rank the least-squares solution is unique, so it is the
+      minimal-norm one.  11-12 digits per step at n = 16 to 64.
+    * Hermitian otherwise, ``8n^2 - 4n <= DENSE_HERMITIAN_MAX`` coordinates (and whenever
+      ``dense=True``): the float64 real system in an
+      orthonormal basis of the Hermitian pairs, ``N``, and a Cholesky factorization of ``G = N^T N``
+      when its pivots are well inside full rank (cond(G) below about 1e10), else the
+      eigendecomposition with small eigenvalues cut (rank-deficient problems keep their minimal
+      norm through ``w``).  ``dw = N G^+ G^+ (Q^T h)``, so that ``P M^T dw = G^+ h``.  About 8 digits
+      per step (the normal equations square the condition number), each step a few BLAS calls.
+    * Hermitian otherwise, larger: the same CG unpreconditioned, in the SVD coordinates of
+      :class:`numeric.axyb_structured.HermitianStructured` (full column rank assumed; a
+      rank-deficient large problem reports that it did not converge).  As slow as the
+      unpreconditioned Hermitian solver (about 11 500 CG iterations per step at n = 16).
 
 Stopping and honesty
     The correction of step k estimates the error left before it; with the contraction
@@ -71,14 +93,12 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
 import flint
 import numpy as np
 
 from dqverify.conventions import CONJUGATION_SIGNS_Q, QUATERNION_TABLE
-from .krylov import lsqr
 from .matrices import DQMatrix, QMatrix
 from .tiers import EXACT, FLOAT64, ball_tier, mp_tier
 
@@ -87,6 +107,8 @@ __all__ = ["RefinedAXYB", "Enclosure", "refine_axyb", "enclose_refined", "DENSE_
 #: Largest number of Hermitian-pair coordinates (8n^2 - 4n) for the dense float64 corrections
 #: (n = 16: 1984; the eigendecomposition then takes a few seconds).
 DENSE_HERMITIAN_MAX = 2000
+#: Tolerance of the float64 inner solves unless ``tol`` is given.
+INNER_TOL = 4 * 2.0 ** -52
 #: Largest Gram size (8n^2 - 4n) for the dense certified Hermitian enclosure (arb products).
 CERTIFY_HERMITIAN_MAX = 300
 
@@ -103,6 +125,8 @@ class _Exact:
 
     @classmethod
     def of(cls, M: DQMatrix) -> "_Exact":
+        if M.tier.native:
+            return cls.of_floats(np.asarray(M.data, dtype=np.float64))
         values = [EXACT.scalar(v) for v in M.to_tier(EXACT).data.flat]
         d = 1
         for v in values:
@@ -112,19 +136,42 @@ class _Exact:
         return cls._from_ints(ints, d)
 
     @classmethod
+    def of_floats(cls, values: np.ndarray) -> "_Exact":
+        """The float64 array (8, r, c) exactly (every double is ``mantissa 2^e``), over one power of two."""
+        if not np.all(np.isfinite(values)):
+            raise ValueError("the input has entries that are not finite numbers")
+        frac, expo = np.frexp(values)
+        mant = np.ldexp(frac, 53).astype(np.int64)            # exact: |frac| < 1 has 53 bits
+        expo = expo.astype(np.int64) - 53
+        nonzero = mant != 0
+        shift0 = int(-expo[nonzero].min()) if nonzero.any() else 0
+        shift0 = max(shift0, 0)
+        shifts = np.where(nonzero, expo + shift0, 0).ravel().tolist()
+        ints = np.array([m << s for m, s in zip(mant.ravel().tolist(), shifts)], dtype=object)
+        return cls._from_ints(ints.reshape(values.shape), 1 << shift0)
+
+    @classmethod
+    def rounded(cls, values: np.ndarray, bits: int = 60) -> "_Exact":
+        """``values`` (8, r, c float64) rounded to multiples of ``2^(e - bits)``, ``2^e > max|values|``:
+        a relative rounding of at most ``2^-bits``, with integers below ``2^bits`` (int64)."""
+        top = float(np.max(np.abs(values))) if values.size else 0.0
+        if top == 0.0:
+            return cls.zeros(values.shape[1], values.shape[2])
+        E = bits - math.frexp(top)[1]
+        ints = np.rint(np.ldexp(values, E)).astype(np.int64)
+        if E >= 0:
+            return cls._from_ints(ints, 1 << E)
+        scale = 1 << -E
+        return cls._from_ints(np.array([v * scale for v in ints.ravel().tolist()], dtype=object).reshape(ints.shape), 1)
+
+    @classmethod
     def _from_ints(cls, ints: np.ndarray, den: int) -> "_Exact":
         _, r, c = ints.shape
-        return cls([flint.fmpz_mat(r, c, [int(x) for x in ints[k].ravel()]) for k in range(8)], den, (r, c))
+        return cls([flint.fmpz_mat(r, c, [int(x) for x in ints[k].ravel().tolist()]) for k in range(8)], den, (r, c))
 
     @classmethod
     def zeros(cls, r: int, c: int) -> "_Exact":
         return cls([flint.fmpz_mat(r, c) for _ in range(8)], 1, (r, c))
-
-    @classmethod
-    def on_grid(cls, values: np.ndarray, E: int) -> "_Exact":
-        """``values`` (8, r, c float64) rounded to multiples of ``2^-E``."""
-        ints = np.rint(np.ldexp(np.asarray(values, dtype=np.float64), E)).astype(object)
-        return cls._from_ints(np.vectorize(int, otypes=[object])(ints), 1 << E)
 
     def _with(self, parts, den):
         return _Exact(parts, den, (parts[0].nrows(), parts[0].ncols()))
@@ -179,8 +226,17 @@ class _Exact:
         return scaled.reshape(ints.shape), e
 
     def float64(self) -> np.ndarray:
-        F, e = self.floats()
-        return np.ldexp(F, e)
+        """The value in float64, within 2^-60 of the largest entry (truncated, not correctly rounded:
+        it feeds a float64 correction).  Over a power of two the integers are shifted to int64,
+        without a rational division per entry."""
+        if self.den & (self.den - 1):
+            F, e = self.floats()
+            return np.ldexp(F, e)
+        values = [int(x) for p in self.parts for x in p.entries()]
+        top = max((abs(v) for v in values), default=0)
+        shift = max(top.bit_length() - 62, 0)
+        scaled = np.array([v >> shift for v in values] if shift else values, dtype=np.int64).astype(np.float64)
+        return np.ldexp(scaled, shift - (self.den.bit_length() - 1)).reshape((8,) + self.shape)
 
     def norm_squared(self) -> flint.fmpq:
         total = sum((sum(int(x) ** 2 for x in p.entries()) for p in self.parts), 0)
@@ -188,6 +244,16 @@ class _Exact:
 
     def is_zero(self) -> bool:
         return all(p.is_zero() for p in self.parts)
+
+    def to_tier(self, tier) -> DQMatrix:
+        """The value in a floating tier, each entry rounded once by the tier (a power-of-two
+        denominator goes straight to ``mantissa 2^-k``; otherwise through the exact tier)."""
+        ctx = getattr(tier, "ctx", None)
+        if ctx is None or self.den & (self.den - 1):
+            return self.dq().to_tier(tier)
+        k = self.den.bit_length() - 1
+        values = [ctx.mpf((int(x), -k)) for p in self.parts for x in p.entries()]
+        return DQMatrix(np.array(values, dtype=object).reshape((8,) + self.shape), tier)
 
     def dq(self) -> DQMatrix:
         ints = self.ints()
@@ -260,15 +326,14 @@ class _Inner:
         return np.ldexp(np.asarray(s.X.data, dtype=np.float64), e), np.ldexp(np.asarray(s.Y.data, dtype=np.float64), e)
 
     def transposed(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        """A least-squares solution of ``M^T w = (X, Y)`` (general: the dqsys structured solver;
-        Hermitian: LSQR on ``P M^T``)."""
+        """A least-squares solution of ``M^T w = (X, Y)`` (the dqsys structured solver, general problem)."""
         scale = max(float(np.max(np.abs(X))) if X.size else 0.0, float(np.max(np.abs(Y))) if Y.size else 0.0)
         if scale == 0.0:
             return np.zeros((8, self.A64.shape[0], self.B64.shape[1]))
         e = math.frexp(scale)[1]
         X, Y = np.ldexp(X, -e), np.ldexp(Y, -e)
         if self.hermitian:
-            w = self._transposed_lsqr(X, Y)
+            raise ValueError("the Hermitian corrections do not use the transposed solve (see _HermitianNormal)")
         else:
             from .dqsys_structured import solve_dqsys_structured
 
@@ -279,32 +344,6 @@ class _Inner:
                 self.failures.append(f"transposed (dqsys) solve: {s.details.get('stop_reason', 'not converged')}")
             w = _swap(np.asarray(s.X.data, dtype=np.float64))
         return np.ldexp(w, e)
-
-    def _transposed_lsqr(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        from .axyb_structured import dual_adjoint_apply
-
-        A, B = np.asarray(self.A64.data), np.asarray(self.B64.data)
-        m, p, n = A.shape[1], B.shape[2], A.shape[2]
-        size = 8 * n * n
-
-        def herm(Z):
-            return _herm64(Z)
-
-        def apply(u):                                     # u -> P M^T u
-            Xu, Yu = dual_adjoint_apply(FLOAT64, A, B, u.reshape(8, m, p))
-            return np.concatenate([herm(Xu).ravel(), herm(Yu).ravel()])
-
-        def adjoint(z):                                   # (X, Y) -> M P (X, Y)
-            Xz, Yz = herm(z[:size].reshape(8, n, n)), herm(z[size:].reshape(8, n, n))
-            return (DQMatrix(A, FLOAT64) @ DQMatrix(Xz, FLOAT64) - DQMatrix(Yz, FLOAT64) @ DQMatrix(B, FLOAT64)).data.ravel()
-
-        run = lsqr(FLOAT64, apply, adjoint, np.concatenate([X.ravel(), Y.ravel()]),
-                   tol=self.tol or 64 * FLOAT64.eps, maxiter=20000)
-        self.iterations.append(run.iterations)
-        if not run.converged:
-            self.failures.append(f"transposed Hermitian LSQR: {run.reason}")
-        return np.asarray(run.x).reshape(8, m, p)
-
 
 def _herm64(Z: np.ndarray) -> np.ndarray:
     signs = np.array(CONJUGATION_SIGNS_Q + CONJUGATION_SIGNS_Q, dtype=np.float64).reshape(8, 1, 1)
@@ -322,19 +361,184 @@ class _DenseHermitian:
         Ho = H / np.sqrt((H * H).sum(axis=0))
         self.Ho, self.size, self.k = Ho, 8 * n * n, H.shape[1]
         M = np.asarray(coefficient_matrix(A64, B64, "corrected"), dtype=np.float64)
-        self.N = np.hstack([M[:, :self.size] @ Ho, M[:, self.size:] @ Ho])
-        lam, V = np.linalg.eigh(self.N.T @ self.N)
+        from scipy.sparse import csc_matrix
+
+        Hs = self.Hs = csc_matrix(Ho)                     # at most two nonzeros per column
+        self.N = np.hstack([(Hs.T @ M[:, :self.size].T).T, (Hs.T @ M[:, self.size:].T).T])
+        self.shape_c = (8, A64.shape[0], B64.shape[1])
+        G = self.N.T @ self.N
+        self.cholesky = None
+        if G.size:
+            from scipy.linalg import cho_factor
+
+            try:
+                factor = cho_factor(G, lower=False, check_finite=False)
+                d = np.abs(np.diag(factor[0]))
+                # well inside full rank (cond(G) below about 1e10): Cholesky, 6x cheaper than eigh
+                if d.min() > 1e-5 * d.max():
+                    self.cholesky = factor
+            except np.linalg.LinAlgError:
+                pass
+        if self.cholesky is not None:
+            self.rank, self.factorization = G.shape[0], "Cholesky"
+            return
+        lam, V = np.linalg.eigh(G)
         keep = lam > max(lam.max(initial=0.0), 1e-300) * 64 * lam.size * FLOAT64.eps
         self.lam, self.V, self.keep = lam, V, keep
-        self.rank = int(keep.sum())
-        self.shape_c = (8, A64.shape[0], B64.shape[1])
+        self.rank, self.factorization = int(keep.sum()), "eigendecomposition"
 
     def correction(self, hX: np.ndarray, hY: np.ndarray) -> np.ndarray:
         """``dw`` with ``P M^T dw = (N^T N)^+ h`` for the Hermitian gradient pair h."""
-        g = np.concatenate([self.Ho.T @ hX.ravel(), self.Ho.T @ hY.ravel()])
+        g = np.concatenate([self.Hs.T @ hX.ravel(), self.Hs.T @ hY.ravel()])
+        if self.cholesky is not None:
+            from scipy.linalg import cho_solve
+
+            coef = cho_solve(self.cholesky, cho_solve(self.cholesky, g, check_finite=False), check_finite=False)
+            return (self.N @ coef).reshape(self.shape_c)
         coef = self.V.T @ g
         coef = np.where(self.keep, coef / np.where(self.keep, self.lam, 1.0) ** 2, 0.0)
         return (self.N @ (self.V @ coef)).reshape(self.shape_c)
+
+
+def _qherm64(Q: np.ndarray) -> np.ndarray:
+    signs = np.array(CONJUGATION_SIGNS_Q, dtype=np.float64).reshape(4, 1, 1)
+    return 0.5 * (Q + np.transpose(Q, (0, 2, 1)) * signs)
+
+
+def _eigen_preconditioner(A64: DQMatrix, B64: DQMatrix):
+    """``(E, "")`` with ``E`` the eigenbasis least-squares solver of the Hermitian problem
+    (:class:`numeric.axyb_structured.HermitianEigen`, ``E.T ~ M^+``), or ``(None, why not)``: it
+    needs an invertible B_st and a well-separated spectrum of ``B_st^H A_st`` (full column rank),
+    and its coordinates must be the ones this module assumes (checked once on a test pair)."""
+    from . import axyb_structured
+
+    cls = getattr(axyb_structured, "HermitianEigen", None)
+    if cls is None:
+        return None, "no eigenbasis solver in numeric.axyb_structured"
+    try:
+        E = cls(A64, B64)
+    except Exception as exc:                   # its own "not applicable" (singular B_st, close eigenvalues)
+        return None, f"eigenbasis solver not applicable: {exc}"
+    missing = [name for name in ("apply", "apply_adjoint", "T", "T_adjoint", "rhs", "unknowns")
+               if not callable(getattr(E, name, None))]
+    if missing:
+        return None, f"eigenbasis solver without {', '.join(missing)}"
+    n = A64.shape[0]
+    probe = np.cos(np.arange(8 * n * n, dtype=np.float64)).reshape(8, n, n)
+    X, Y = _herm64(probe), _herm64(probe[::-1])
+    try:
+        back = E.unknowns(_HermitianNormal.to_eigen(E, X, Y))
+        same = (np.allclose(np.asarray(back[0].data, dtype=np.float64), X, atol=1e-12)
+                and np.allclose(np.asarray(back[1].data, dtype=np.float64), Y, atol=1e-12))
+    except (ValueError, TypeError, IndexError) as exc:
+        return None, f"eigenbasis solver: unexpected coordinates ({exc})"
+    if not same:
+        return None, "eigenbasis solver: unexpected coordinates (layout check failed)"
+    return E, ""
+
+
+class _HermitianNormal:
+    """``(P M^T M P)^{-1} h`` for a Hermitian gradient pair h, float64, by conjugate gradients on
+    the Hermitian normal equations (built once, reused by every step).  One solve per step, from
+    the exact gradient, so an inconsistent problem converges too (no least-squares residual
+    enters the float64 solve).
+
+    * Preconditioned (the generic case): with the eigenbasis least-squares solver
+      ``T ~ M^+`` of :class:`numeric.axyb_structured.HermitianEigen` as a right factor, CG runs on
+      ``T^T F^T F T y = T^T h`` and ``dz = T y``.  For ``T = M^+`` exactly, ``T^T F^T F T`` is the
+      orthogonal projector onto the range of M and ``T T^T = (M^T M)^{-1}``, so CG needs one or two
+      iterations (measured: 2 at n = 8 to 64, true relative residual 1e-14 to 2e-12).  T maps
+      onto the Hermitian pairs, so ``T^T`` is injective and ``T^T (G dz - h) = 0`` gives ``G dz = h``.
+    * Otherwise (B_st singular, close eigenvalues of ``B_st^H A_st``): plain CG in the SVD
+      coordinates of :class:`numeric.axyb_structured.HermitianStructured` (the condition number of
+      M squared: about 11 500 iterations at n = 16).
+    """
+
+    def __init__(self, A64: DQMatrix, B64: DQMatrix, tol: float | None, maxiter: int = 40000):
+        n = self.n = A64.shape[0]
+        self.E, self.not_preconditioned = _eigen_preconditioner(A64, B64)
+        self.tol = tol or (1e-14 if self.E is not None else 1e-13)
+        self.maxiter = 200 if self.E is not None else maxiter
+        self.last_iterations, self.last_failure = 0, ""
+        if self.E is not None:
+            return
+        from .axyb_structured import HermitianStructured
+
+        self.H = HermitianStructured(A64, B64, DQMatrix(np.zeros((8, n, n)), FLOAT64))
+        conj = np.array(CONJUGATION_SIGNS_Q, dtype=np.float64).reshape(4, 1, 1)
+        self.VA, self.UB = np.asarray(self.H.VA, dtype=np.float64), np.asarray(self.H.UB, dtype=np.float64)
+        self.VAh, self.UBh = np.transpose(self.VA, (0, 2, 1)) * conj, np.transpose(self.UB, (0, 2, 1)) * conj
+
+    @property
+    def preconditioned(self) -> bool:
+        return self.E is not None
+
+    @staticmethod
+    def to_eigen(E, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """The pair (X, Y) in the unknowns of ``E`` (``E.rhs`` lays out one DQ matrix as its
+        standard and dual parts; the unknowns are X's two parts then Y's)."""
+        return np.concatenate([E.rhs(DQMatrix(X, FLOAT64)), E.rhs(DQMatrix(Y, FLOAT64))])
+
+    @staticmethod
+    def _sandwich(L: np.ndarray, Q: np.ndarray, R: np.ndarray) -> np.ndarray:
+        return (QMatrix(L, FLOAT64) @ QMatrix(Q, FLOAT64) @ QMatrix(R, FLOAT64)).data
+
+    def solve(self, hX: np.ndarray, hY: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n
+        self.last_iterations, self.last_failure = 0, ""
+        scale = max(float(np.max(np.abs(hX), initial=0.0)), float(np.max(np.abs(hY), initial=0.0)))
+        if scale == 0.0:
+            return np.zeros((8, n, n)), np.zeros((8, n, n))
+        hX, hY = _herm64(hX / scale), _herm64(hY / scale)
+        if self.E is not None:
+            E = self.E
+            K = lambda v: E.T_adjoint(E.apply_adjoint(E.apply(E.T(v))))
+            y, iterations, rel, breakdown = _cg(K, E.T_adjoint(self.to_eigen(E, hX, hY)), self.tol, self.maxiter)
+            X, Y = E.unknowns(E.T(y) * scale)
+        else:
+            sw, H = self._sandwich, self.H
+            parts = [sw(self.VAh, hX[:4], self.VA), sw(self.VAh, hX[4:], self.VA),
+                     sw(self.UBh, hY[:4], self.UB), sw(self.UBh, hY[4:], self.UB)]
+            b = np.concatenate([_qherm64(np.asarray(q, dtype=np.float64)).ravel() for q in parts])
+            y, iterations, rel, breakdown = _cg(lambda v: H.apply_adjoint(H.apply(v)), b, self.tol, self.maxiter)
+            X, Y = H.unknowns(y * scale)
+        self.last_iterations = iterations
+        if rel > self.tol and not (breakdown and rel <= 1e-10):
+            self.last_failure = (f"CG on the Hermitian normal equations: relative residual {rel:.1e} "
+                                 f"after {iterations} iterations" + (" (breakdown)" if breakdown else ""))
+        return np.asarray(X.data, dtype=np.float64), np.asarray(Y.data, dtype=np.float64)
+
+
+def _cg(K, b: np.ndarray, tol: float, maxiter: int) -> tuple[np.ndarray, int, float, bool]:
+    """Conjugate gradients for ``K y = b``, K symmetric positive semidefinite and b in its range
+    (up to rounding): ``(y, iterations, |b - K y| / |b|, breakdown)`` with the recursive residual.
+
+    A semidefinite K (the preconditioned Hermitian normal equations are a projector on their
+    range) leaves a rounding-level residual in its null space; once the search direction lies
+    there (curvature below ``1e-12`` of the first one) the iteration stops *before* the step,
+    with ``breakdown`` True: that part of y is annihilated by what follows (``T y``), and a step
+    of size 1/curvature along it would only add noise."""
+    y, r = np.zeros_like(b), b.copy()
+    d, rr = r.copy(), float(r @ r)
+    bb = rr
+    stop = tol * tol * bb
+    iterations, first, breakdown = 0, None, False
+    while rr > stop and iterations < maxiter:
+        Kd = K(d)
+        dd = float(d @ d)
+        curvature = float(d @ Kd) / dd if dd > 0 else 0.0
+        first = curvature if first is None else first
+        if not curvature > 1e-12 * first:
+            breakdown = True
+            break
+        iterations += 1
+        alpha = rr / (curvature * dd)
+        y += alpha * d
+        r -= alpha * Kd
+        rr_new = float(r @ r)
+        d = r + (rr_new / rr) * d
+        rr = rr_new
+    return y, iterations, math.sqrt(rr / bb) if bb > 0 else 0.0, breakdown
 
 
 # --- the result ------------------------------------------------------------------------------------
@@ -403,10 +607,6 @@ def _check(A: DQMatrix, B: DQMatrix, C: DQMatrix, hermitian: bool, digits: int) 
         raise ValueError(f"digits must be between 1 and 10000, got {digits}")
 
 
-def _fr_norm_squared(M: _Exact) -> flint.fmpq:
-    return M.norm_squared()
-
-
 def _sqrt_up(value: flint.fmpq) -> float:
     """A float not below ``sqrt(value)`` (arb, then the upper endpoint)."""
     with flint.ctx.workprec(128):
@@ -431,7 +631,8 @@ def refine_axyb(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: bool = Fals
     exactly (floats and mp numbers are binary rationals).  ``max_steps`` caps the refinement
     (default ``digits / 8 + 8``); ``tol`` is passed to the float64 inner solvers; ``enclose=True``
     adds a certified :class:`Enclosure` (:func:`enclose_refined`); ``dense`` forces (True) or
-    forbids (False) the dense Hermitian corrections (default: by :data:`DENSE_HERMITIAN_MAX`).
+    forbids (False) the dense Hermitian corrections (default: the preconditioned structured
+    corrections when they apply, else dense up to :data:`DENSE_HERMITIAN_MAX` coordinates).
     The method is in the module notes.
     """
     _check(A, B, C, hermitian, digits)
@@ -441,86 +642,110 @@ def refine_axyb(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: bool = Fals
     op = _Operator(A, B, hermitian)
     Ce = _Exact.of(C)
     A64, B64 = A.to_tier(FLOAT64), B.to_tier(FLOAT64)
-    inner = _Inner(A64, B64, hermitian, tol)
+    # inner tolerance 4 eps: the float64 solves then give 13-14 digits per step, so 50 digits take
+    # 4 corrections instead of 5 (the default 64 eps of the structured solvers gives about 12.5)
+    inner = _Inner(A64, B64, hermitian, tol if tol is not None else INNER_TOL)
     inner.onto = False if hermitian else _clearly_onto(A64, B64)
     coords = 8 * n * n - 4 * n
-    use_dense = hermitian and (coords <= DENSE_HERMITIAN_MAX if dense is None else dense)
+    normal_solver = None
+    if hermitian and dense is not True:
+        normal_solver = _HermitianNormal(A64, B64, tol)
+    # Hermitian corrections: the preconditioned structured solve whenever it applies; else dense
+    # (small problems, and every rank-deficient one it can hold), else plain CG
+    use_dense = hermitian and (dense is True or (dense is None and not normal_solver.preconditioned
+                                                 and coords <= DENSE_HERMITIAN_MAX))
+    if use_dense:
+        normal_solver = None
     dense_solver = _DenseHermitian(A64, B64) if use_dense else None
     w_form = not hermitian or use_dense                    # iterate w (z = M^T w); else z directly
     steps_cap = int(max_steps) if max_steps is not None else digits // 8 + 8
     wanted = 10.0 ** -digits
-    grid_bits = math.ceil((digits + 20) * math.log2(10))
     norm_M = math.sqrt(float(np.sum(np.asarray(A64.data) ** 2)) * p + float(np.sum(np.asarray(B64.data) ** 2)) * m) * 2
 
     c2 = Ce.norm_squared() or flint.fmpq(1)
-    W = _Exact.zeros(m, p)
+    # The exact state: z = (Zx, Zy) = M^T W (P M^T W Hermitian; W itself is never needed) and
+    # R = C - M z, both updated by the exact images of each rounded correction (linearity keeps
+    # them exact; the integers of R stay small because R is).
     Zx, Zy = _Exact.zeros(n, p), _Exact.zeros(m, n)
-    E: int | None = None
+    R = Ce
+    Z64x, Z64y = np.zeros((8, n, p)), np.zeros((8, m, n))     # float64 shadow of z, for the scale only
     history: list[float] = []
     converged, reason, estimate = False, f"refinement limit reached ({steps_cap} steps)", math.inf
-    gradient_rel = math.inf
+    gradient_rel, gradient = math.inf, None                  # gradient: the exact (hX, hY) of the current R
     steps = 0
-    for step in range(1, steps_cap + 1):
-        steps = step
-        if w_form:
-            Zx, Zy = op.adjoint(W)
-        R = Ce - op.apply(Zx, Zy)
-        if R.is_zero():
-            converged, reason, estimate, gradient_rel = True, "the exact residual is zero", 0.0, 0.0
-            break
+
+    def exact_gradient(with_norm: bool = True):
         hX, hY = op.adjoint(R)
-        gradient_rel = _ratio_float(hX.norm_squared() + hY.norm_squared(), c2) / norm_M
-        if step > 1 and estimate <= wanted and gradient_rel <= wanted:
-            converged, reason = True, f"corrections and the exact gradient below 1e-{digits}"
-            steps -= 1
+        rel = _ratio_float(hX.norm_squared() + hY.norm_squared(), c2) / norm_M if with_norm else math.inf
+        return (hX, hY), rel
+
+    while True:
+        if R.is_zero():
+            converged, reason, estimate, gradient_rel, gradient = True, "the exact residual is zero", 0.0, 0.0, None
             break
-        if step > 1 and history[-1] > 0 and len(history) >= 2 and history[-1] / max(history[-2], 1e-300) > 0.5:
+        needs_gradient = hermitian or inner.onto is False
+        testing = len(history) >= 2 and estimate <= wanted        # the convergence test needs its norm
+        if needs_gradient or testing:
+            gradient, gradient_rel = exact_gradient(with_norm=testing)
+        if len(history) >= 2 and estimate <= wanted and gradient_rel <= wanted:
+            converged, reason = True, f"corrections and the exact gradient below 1e-{digits}"
+            break
+        if steps >= steps_cap:
+            break
+        if len(history) >= 2 and history[-1] > 0 and history[-1] / max(history[-2], 1e-300) > 0.5:
             reason = (f"the refinement stalled: the corrections shrank by only "
-                      f"{history[-1] / history[-2]:.2f} at step {step - 1}")
+                      f"{history[-1] / history[-2]:.2f} at step {steps}")
             break
         if dense_solver is not None:
-            dw = dense_solver.correction(hX.float64(), hY.float64())
+            dw = dense_solver.correction(gradient[0].float64(), gradient[1].float64())
+        elif hermitian:
+            dz = normal_solver.solve(gradient[0].float64(), gradient[1].float64())
+            inner.iterations.append(normal_solver.last_iterations)
+            if normal_solver.last_failure:
+                inner.failures.append(normal_solver.last_failure)
         else:
-            if hermitian or inner.onto is False:
-                qX, qY = inner.forward(inner.transposed(hX.float64(), hY.float64()))   # (M^T M)^+ h
+            if inner.onto is False:
+                qX, qY = inner.forward(inner.transposed(gradient[0].float64(), gradient[1].float64()))
             else:
                 qX, qY = inner.forward(R.float64())                # M onto: (M^T M)^+ h = M^+ r
-            dw = inner.transposed(qX, qY) if w_form else None
+            dw = inner.transposed(qX, qY)
+        steps += 1
         if w_form:
-            if E is None:
-                top = float(np.max(np.abs(dw)))
-                E = max(0, grid_bits - math.frexp(top)[1] + 8) if top > 0 else grid_bits
-            W = W + _Exact.on_grid(dw, E)
+            dW = _Exact.rounded(dw)
+            dZx, dZy = op.adjoint(dW)
             dX64, dY64 = _adjoint64(A64, B64, dw, hermitian)
-            Zx, Zy = op.adjoint(W)
         else:
-            dX64, dY64 = _herm64(qX), _herm64(qY)
-            if E is None:
-                top = max(float(np.max(np.abs(dX64))), float(np.max(np.abs(dY64))))
-                E = max(0, grid_bits - math.frexp(top)[1] + 8) if top > 0 else grid_bits
-            Zx, Zy = Zx + _Exact.on_grid(dX64, E), Zy + _Exact.on_grid(dY64, E)
-        size = max(float(np.max(np.abs(dX64))), float(np.max(np.abs(dY64))))
-        scale = max(float(np.max(np.abs(Zx.float64()))), float(np.max(np.abs(Zy.float64()))), 1e-300)
+            dX64, dY64 = dz
+            dZx, dZy = _Exact.rounded(dX64).herm(), _Exact.rounded(dY64).herm()
+        Zx, Zy = Zx + dZx, Zy + dZy
+        R = R - op.apply(dZx, dZy)
+        gradient, gradient_rel = None, math.inf
+        Z64x, Z64y = Z64x + dX64, Z64y + dY64
+        size = max(float(np.max(np.abs(dX64), initial=0.0)), float(np.max(np.abs(dY64), initial=0.0)))
+        scale = max(float(np.max(np.abs(Z64x), initial=0.0)), float(np.max(np.abs(Z64y), initial=0.0)), 1e-300)
         history.append(size / scale)
         if len(history) >= 2:
             q = history[-1] / max(history[-2], 1e-300)
             estimate = 10 * history[-1] * max(q, 2.0 ** -52) / (1 - min(q, 0.5))
-        grid_floor = 2.0 ** -(E or 0) * 16 / scale
-        estimate = max(estimate, grid_floor) if len(history) >= 2 else math.inf
+    if not converged and not math.isfinite(gradient_rel) and not R.is_zero():
+        gradient, gradient_rel = exact_gradient()
     if inner.failures and converged:
         reason += f" (inner solves: {inner.failures[0]}; {len(inner.failures)} did not converge)"
     if not converged and inner.failures:
         reason += f"; inner solves: {inner.failures[0]}"
-    R = Ce - op.apply(Zx, Zy)
     residual = _sqrt_up(R.norm_squared()) if not R.is_zero() else 0.0
     X_exact, Y_exact = Zx.dq(), Zy.dq()
     tier = mp_tier(digits)
+    X_mp, Y_mp = Zx.to_tier(tier), Zy.to_tier(tier)
     estimate_digits = math.inf if estimate == 0 else (-math.log10(estimate) if math.isfinite(estimate) else 0.0)
     if dense_solver is not None:
-        engine = (f"dense float64 corrections (eigendecomposition of the {2 * dense_solver.k}-coordinate "
+        engine = (f"dense float64 corrections ({dense_solver.factorization} of the {2 * dense_solver.k}-coordinate "
                   f"Hermitian Gram matrix, rank {dense_solver.rank})")
     elif hermitian:
-        engine = "structured Hermitian float64 solver after an LSQR solve with the transposed operator"
+        engine = ("float64 conjugate gradients on the Hermitian normal equations (P M^T M P), from the exact "
+                  "gradient, " + ("right-preconditioned by the eigenbasis least-squares solver T ~ M^+ "
+                                  "(axyb_structured.HermitianEigen)" if normal_solver.preconditioned else
+                                  f"unpreconditioned, in SVD coordinates ({normal_solver.not_preconditioned})"))
     else:
         engine = ("structured float64 solvers: M^+ (axyb_structured) and (M^T)^+ (dqsys_structured)"
                   + ("; M onto, corrections from r" if inner.onto else "; corrections from the exact gradient"))
@@ -528,14 +753,14 @@ def refine_axyb(A: DQMatrix, B: DQMatrix, C: DQMatrix, *, hermitian: bool = Fals
               f"solution, iterate {'z = ' + ('P ' if hermitian else '') + 'M^T w' if w_form else 'z (Hermitian pairs)'}"
               f" (exact, flint), exact residuals and gradients; {engine}")
     result = RefinedAXYB(
-        X=X_exact.to_tier(tier), Y=Y_exact.to_tier(tier), X_exact=X_exact, Y_exact=Y_exact,
+        X=X_mp, Y=Y_mp, X_exact=X_exact, Y_exact=Y_exact,
         hermitian=hermitian, digits=digits, digits_estimate=estimate_digits, converged=converged,
         reason=reason, iterations=steps, inner_iterations=tuple(inner.iterations), residual=residual,
         gradient=gradient_rel, history=tuple(history), method=method, seconds=time.perf_counter() - start,
-        details={"grid_exponent": E, "w_form": w_form, "onto": inner.onto, "dense": use_dense,
+        details={"w_form": w_form, "onto": inner.onto, "dense": use_dense,
                  "inner_failures": list(inner.failures)})
     if enclose:
-        enclosure, why = enclose_refined(A, B, C, result, _op=op, _W=W if w_form else None)
+        enclosure, why = enclose_refined(A, B, C, result, _op=op)
         from dataclasses import replace
         result = replace(result, enclosure=enclosure, enclosure_reason=why,
                          seconds=time.perf_counter() - start)

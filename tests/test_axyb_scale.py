@@ -257,3 +257,79 @@ def test_mp_hermitian_matches_exact():
     solution = solve_axyb_structured(A.to_tier(tier), B.to_tier(tier), C.to_tier(tier), hermitian=True)
     _assert_converged(solution)
     assert _worst(tier, solution, exact) < 1e-24
+
+
+# --- the Hermitian problem at scale (issue #15): eigenbasis pseudoinverse, right preconditioner -------
+
+@pytest.mark.parametrize("n", [12])
+def test_hermitian_eigenbasis_matches_brute_force(n):
+    """Full-rank standard parts take the eigenbasis route (a handful of iterations), and give the
+    brute-force minimal-norm Hermitian least-squares solution (numpy pinv of the real matrix of the
+    map on an orthonormal basis of the Hermitian pairs)."""
+    A, B, C = _general(n, n, n, seed=_seed("h-eig", n))
+    structured = solve_axyb_structured(A, B, C, hermitian=True)
+    _assert_converged(structured)
+    assert structured.details["hermitian_method"] == "eigenbasis"
+    assert structured.details["iterations"] <= 20
+    X_ref, Y_ref = _hermitian_brute_force(A, B, C)
+    assert _relative(structured, X_ref, Y_ref) <= TOL
+    for M in (structured.X, structured.Y):
+        assert M.max_abs_difference(M.H) < 1e-12
+
+
+def test_hermitian_eigenbasis_matches_dense_corrected_11():
+    n = 6
+    A, B, C = _general(n, n, n, seed=_seed("h-eig-dense"))
+    structured = solve_axyb_structured(A, B, C, hermitian=True)
+    _assert_converged(structured)
+    assert structured.details["hermitian_method"] == "eigenbasis"
+    dense = solve_axyb_hermitian(A, B, C)
+    assert _relative(structured, np.array(dense.X.data), np.array(dense.Y.data)) <= TOL
+
+
+def test_hermitian_pseudoinverse_map_is_brute_force_pinv():
+    """The preconditioner itself: T r equals pinv(M J) r for an arbitrary r (brute force), so
+    T is the exact least-squares solver of the Hermitian problem, not only an approximation."""
+    from dqverify.numeric.axyb_structured import HermitianEigen
+    n = 5
+    A, B, _ = _general(n, n, n, seed=_seed("h-T"))
+    rng = np.random.default_rng(_seed("h-T-rhs"))
+    C = DQMatrix(rng.standard_normal((8, n, n)), FLOAT64)
+    H = HermitianEigen(A, B)
+    X, Y = H.unknowns(H.T(H.rhs(C)))
+    X_ref, Y_ref = _hermitian_brute_force(A, B, C)
+    x = np.concatenate([np.ravel(X.data), np.ravel(Y.data)])
+    y = np.concatenate([np.ravel(X_ref), np.ravel(Y_ref)])
+    assert np.linalg.norm(x - y) / np.linalg.norm(y) <= 1e-11
+
+
+def test_hermitian_at_n24_satisfies_independent_normal_equations():
+    """n = 24 (where unpreconditioned LSQR did not converge): the normal equations of the Hermitian
+    least-squares problem, recomputed with DQMatrix arithmetic (not the solver's operator):
+    herm(A^* R) and herm(R B^*) (the adjoint of the map for the real inner product) vanish
+    relative to ||A|| ||R||, with R = AX - YB - C."""
+    from dqverify.numeric.axyb_structured import dual_adjoint_apply
+    n = 24
+    A, B, C = _general(n, n, n, seed=_seed("h-24"))
+    solution = solve_axyb_structured(A, B, C, hermitian=True)
+    _assert_converged(solution)
+    R = (A @ solution.X - solution.Y @ B - C).data
+    gx, gy = dual_adjoint_apply(FLOAT64, A.data, B.data, R)
+    herm = lambda G: (DQMatrix(G, FLOAT64) + DQMatrix(G, FLOAT64).H).scale(0.5).data
+    g = np.sqrt(np.sum(herm(gx) ** 2) + np.sum(herm(gy) ** 2))
+    scale = max(np.linalg.norm(A.data), np.linalg.norm(B.data)) * np.linalg.norm(R)
+    assert g / scale <= 1e-11
+    assert np.linalg.norm(R) > 0.01 * np.linalg.norm(C.data)            # inconsistent: least squares
+
+
+def test_hermitian_rank_deficient_falls_back_and_keeps_minimal_norm():
+    """A_st of rank n - 2: M0 is rank-deficient (G has zero eigenvalues), the eigenbasis route
+    refuses, and the unpreconditioned solver gives the brute-force minimal-norm solution."""
+    n = 5
+    A, B, C = _general(n, n, n, n - 2, n, seed=_seed("h-rank"))
+    structured = solve_axyb_structured(A, B, C, hermitian=True)
+    _assert_converged(structured)
+    assert structured.details["hermitian_method"] == "unpreconditioned"
+    assert "rank-deficient" in structured.details["eigenbasis_not_used"]
+    X_ref, Y_ref = _hermitian_brute_force(A, B, C)
+    assert _relative(structured, X_ref, Y_ref) <= TOL
