@@ -120,7 +120,9 @@ def run_within_budget(compute: Callable[[Callable[[str], None]], Any], budget: f
         except (AttributeError, OSError, ValueError):
             pass
     process = fork.Process(target=child, daemon=True, name=name)
-    with warnings.catch_warnings():
+    from dqverify.proofs.runner import _signals_held    # a Ctrl-C during the fork is raised after it (issue #19)
+
+    with _signals_held(), warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)   # "multi-threaded, fork() may deadlock" (3.12+)
         process.start()
     send.close()
