@@ -159,7 +159,8 @@ def describe_source(source: Any) -> str:
     if isinstance(page, (int, str)) and not isinstance(page, bool) and str(page).strip():
         parts.append(f"p. {_text(page, 20)}")
     if isinstance(source.get("equation"), str) and source["equation"].strip():
-        parts.append(f"eq. {_text(source['equation'].strip(), 60)}")
+        label = _text(source["equation"].strip(), 60)
+        parts.append(f"eq. {label}" if label.startswith("(") else label)     # "(3.2)", or "Theorem 3.5"
     lines = source.get("lines")
     if isinstance(lines, (list, tuple)) and len(lines) == 2 and all(
             isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in lines):
