@@ -30,3 +30,13 @@ settings.register_profile(
     print_blob=True,
 )
 settings.load_profile("ci")
+
+# A run started as a background job of a non-interactive shell (`make test &`, some CI runners)
+# inherits SIGINT ignored, and dqverify, like Python itself, keeps an inherited SIG_IGN (a
+# background job must not die of the terminal's Ctrl-C).  The signal tests need the interactive
+# disposition, so the suite restores it for itself and for the commands it starts.
+import signal  # noqa: E402
+
+for _signum, _handler in ((signal.SIGINT, signal.default_int_handler), (signal.SIGTERM, signal.SIG_DFL)):
+    if signal.getsignal(_signum) == signal.SIG_IGN:
+        signal.signal(_signum, _handler)
