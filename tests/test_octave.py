@@ -204,6 +204,25 @@ def test_bad_input_is_one_line_and_exit_2(octave, corpus, tmp_path):
         assert "error:" not in result.stderr and result.stdout == ""
 
 
+def test_a_manifest_id_cannot_name_a_path_outside_the_corpus(octave, corpus, tmp_path):
+    """MANIFEST.json may come from a stranger: an id such as ../../x must not be read or written."""
+    import json
+    import shutil
+
+    tampered = tmp_path / "corpus"
+    shutil.copytree(corpus, tampered)
+    manifest = json.loads((tampered / "MANIFEST.json").read_text())
+    manifest["vectors"] = ["../../outside"] + list(manifest["vectors"])
+    (tampered / "MANIFEST.json").write_text(json.dumps(manifest))
+    answers = tmp_path / "deep" / "answers"
+    answers.mkdir(parents=True)
+    result = run_octave(octave, f"dqverify_grade_cli('{tampered}', @dqverify_axyb_bruteforce, 'axyb', "
+                                f"'{answers}')")
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert len(result.stderr.strip().splitlines()) == 1 and "vector id" in result.stderr
+    assert not (tmp_path / "outside.mat").exists() and not list(answers.iterdir())
+
+
 # --- static checks: MATLAB-compatible syntax, and make test cannot skip silently ----------------------
 #: Octave-only syntax that MATLAB rejects (or reads differently), by pattern.
 OCTAVE_ONLY = {

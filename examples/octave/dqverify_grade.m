@@ -371,6 +371,12 @@ ids = ids(:).';
 if isempty(ids)
     usage_error('the corpus %s has no vectors', corpus);
 end
+for k = 1:numel(ids)        % ids name files: never a path out of vectors/ or the answer folder
+    if ~ischar(ids{k}) || isempty(regexp(ids{k}, '^[a-z0-9][a-z0-9-]*$', 'once'))
+        usage_error('%s: vector id %s is not of the form [a-z0-9][a-z0-9-]*', manifest, ...
+                    one_line(num2str(ids{k})));
+    end
+end
 end
 
 
